@@ -1,0 +1,214 @@
+//! `eval`: the lighting model at one point, term by term, for checking a hand calculation.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use glam::Vec3;
+use serde_json::{Value, json};
+
+use super::{parse_vec3, scene_or_default};
+use crate::shading::{Breakdown, Convention, LightKind, LightTerms, Material, Model, evaluate};
+
+/// Arguments of `eval`.
+#[derive(Debug, clap::Args)]
+pub struct EvalArgs {
+    /// Scene file (default: the built-in scene).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Surface point, X,Y,Z in world space.
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub position: Vec3,
+    /// Surface normal, X,Y,Z (need not be unit length).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub normal: Vec3,
+    /// Index of the object whose material is used.
+    #[arg(long, default_value_t = 0)]
+    pub object: usize,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Override the scene's model.
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Override the scene's convention.
+    #[arg(long, value_enum)]
+    pub convention: Option<ConventionArg>,
+}
+
+/// `--model` values.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ModelArg {
+    /// (v·r)^α.
+    Phong,
+    /// (n·h)^β.
+    Blinn,
+}
+
+/// `--convention` values.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ConventionArg {
+    /// f(d) on diffuse and specular.
+    Lecture,
+    /// f(d) on the per-light ambient term too.
+    Opengl,
+}
+
+/// Runs `eval` and returns what to print.
+pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
+    let mut scene = scene_or_default(args.scene.as_deref())?;
+    if let Some(model) = args.model {
+        scene.model = match model {
+            ModelArg::Phong => Model::Phong,
+            ModelArg::Blinn => Model::Blinn,
+        };
+    }
+    if let Some(convention) = args.convention {
+        scene.convention = match convention {
+            ConventionArg::Lecture => Convention::Lecture,
+            ConventionArg::Opengl => Convention::OpenGl,
+        };
+    }
+    let count = scene.objects.len();
+    let object = scene.objects.get(args.object).ok_or_else(|| {
+        anyhow::anyhow!(
+            "--object {} does not exist: the scene has {count} objects (indices 0 to {})",
+            args.object,
+            count.saturating_sub(1)
+        )
+    })?;
+    let material = object.material();
+    let lights = scene.lights();
+    let breakdown = evaluate(&scene.lighting(&lights), &material, args.position, args.normal);
+    Ok(if args.json {
+        to_json(&breakdown).to_string()
+    } else {
+        to_text(&scene, &lights, &material, args, &breakdown)
+    })
+}
+
+fn array(v: Vec3) -> Value {
+    json!([v.x, v.y, v.z])
+}
+
+fn optional(v: Option<Vec3>) -> Value {
+    v.map_or(Value::Null, array)
+}
+
+fn light_json(t: &LightTerms) -> Value {
+    json!({
+        "l": optional(t.l), "v": optional(t.v), "n": optional(t.n), "r": optional(t.r), "h": optional(t.h),
+        "distance": t.distance, "attenuation": t.attenuation,
+        "n_dot_l": t.n_dot_l, "v_dot_r": t.v_dot_r, "n_dot_h": t.n_dot_h,
+        "ambient": array(t.ambient), "diffuse": array(t.diffuse), "specular": array(t.specular),
+    })
+}
+
+/// The breakdown as the JSON object `eval --json` prints.
+#[must_use]
+pub fn to_json(b: &Breakdown) -> Value {
+    json!({
+        "color": array(b.color), "unclamped": array(b.unclamped),
+        "ambient": array(b.ambient), "diffuse": array(b.diffuse), "specular": array(b.specular),
+        "lights": b.lights.iter().map(light_json).collect::<Vec<_>>(),
+    })
+}
+
+fn vec(v: Vec3) -> String {
+    format!("({:.6}, {:.6}, {:.6})", v.x, v.y, v.z)
+}
+
+fn maybe_vec(v: Option<Vec3>) -> String {
+    v.map_or_else(|| "undefined".to_owned(), vec)
+}
+
+fn maybe(x: Option<f32>) -> String {
+    x.map_or_else(|| "undefined".to_owned(), |x| format!("{x:.6}"))
+}
+
+fn to_text(
+    scene: &crate::scene::Scene,
+    lights: &[crate::shading::Light],
+    m: &Material,
+    args: &EvalArgs,
+    b: &Breakdown,
+) -> String {
+    let mut s = String::new();
+    let (exponent, term) = match scene.model {
+        Model::Phong => (format!("α = {}", m.shininess), "S = max(v·r, 0)^α"),
+        Model::Blinn => (format!("β = {}", m.halfway_exponent), "S = max(n·h, 0)^β"),
+    };
+    let _ = writeln!(s, "point p = {}  normal {}", vec(args.position), vec(args.normal));
+    let _ = writeln!(
+        s,
+        "model {:?} ({term}), convention {:?}, viewer {:?}",
+        scene.model, scene.convention, scene.viewer
+    );
+    let _ = writeln!(
+        s,
+        "material of object {}: k_a {} k_d {} k_s {} emission {} {exponent}",
+        args.object,
+        vec(m.ambient),
+        vec(m.diffuse),
+        vec(m.specular),
+        vec(m.emission)
+    );
+    let _ = writeln!(
+        s,
+        "emission + k_a·A = {}",
+        vec(m.emission + m.ambient * scene.global_ambient)
+    );
+    for (i, (light, t)) in lights.iter().zip(&b.lights).enumerate() {
+        let place = match light.kind {
+            LightKind::Point(p) => format!("point light at {}", vec(p)),
+            LightKind::Directional(d) => format!("directional light toward {}", vec(d)),
+        };
+        let _ = writeln!(s, "light {i}: {place}");
+        let _ = writeln!(
+            s,
+            "  l = {}  v = {}  n = {}",
+            maybe_vec(t.l),
+            maybe_vec(t.v),
+            maybe_vec(t.n)
+        );
+        let _ = writeln!(
+            s,
+            "  r = 2(l·n)n − l = {}  h = (l+v)/|l+v| = {}",
+            maybe_vec(t.r),
+            maybe_vec(t.h)
+        );
+        let _ = writeln!(s, "  d = {}  f(d) = {:.6}", maybe(t.distance), t.attenuation);
+        let _ = writeln!(
+            s,
+            "  l·n = {}  v·r = {}  n·h = {}",
+            maybe(t.n_dot_l),
+            maybe(t.v_dot_r),
+            maybe(t.n_dot_h)
+        );
+        let _ = writeln!(
+            s,
+            "  ambient  k_a I_a{}         = {}",
+            if scene.convention == Convention::OpenGl {
+                " f(d)"
+            } else {
+                ""
+            },
+            vec(t.ambient)
+        );
+        let _ = writeln!(s, "  diffuse  f(d) k_d I_d max(l·n,0) = {}", vec(t.diffuse));
+        let _ = writeln!(s, "  specular f(d) k_s I_s S          = {}", vec(t.specular));
+    }
+    let _ = writeln!(s, "ambient total  {}", vec(b.ambient));
+    let _ = writeln!(s, "diffuse total  {}", vec(b.diffuse));
+    let _ = writeln!(s, "specular total {}", vec(b.specular));
+    let _ = writeln!(s, "unclamped      {}", vec(b.unclamped));
+    let rgb = crate::render::to_rgba8(b.color);
+    let _ = write!(
+        s,
+        "colour         {}  = 8-bit ({}, {}, {})",
+        vec(b.color),
+        rgb[0],
+        rgb[1],
+        rgb[2]
+    );
+    s
+}

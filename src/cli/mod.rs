@@ -1,0 +1,49 @@
+//! Command-line commands. `main.rs` parses the arguments and calls one of these.
+
+mod eval;
+mod render;
+
+pub use eval::{EvalArgs, eval};
+pub use render::{Backend, RenderArgs, render};
+
+use std::path::Path;
+
+use glam::Vec3;
+
+use crate::scene::Scene;
+
+/// Parses `X,Y,Z` into a vector (for clap).
+pub fn parse_vec3(text: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!("expected three numbers X,Y,Z, got \"{text}\""));
+    };
+    let number = |s: &str| match s.parse::<f32>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("\"{s}\" is not a finite number")),
+    };
+    Ok(Vec3::new(number(x)?, number(y)?, number(z)?))
+}
+
+/// Largest image side the commands accept.
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+
+/// Parses `WxH` into an image size, each side in [1, 8192] (for clap).
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WxH such as 800x600, got \"{text}\""))?;
+    let side = |s: &str| match s.trim().parse::<u32>() {
+        Ok(v) if (1..=MAX_IMAGE_SIDE).contains(&v) => Ok(v),
+        _ => Err(format!("\"{s}\" must be a whole number in [1, {MAX_IMAGE_SIDE}]")),
+    };
+    Ok((side(w)?, side(h)?))
+}
+
+/// The scene in `path`, or the built-in default scene.
+pub fn scene_or_default(path: Option<&Path>) -> anyhow::Result<Scene> {
+    match path {
+        Some(path) => Ok(crate::scene::load(path)?),
+        None => Ok(Scene::default()),
+    }
+}

@@ -1,0 +1,78 @@
+//! The Utah teapot: Newell's 32 bicubic patches, turned y-up and fitted into [−1, 1]³.
+
+use glam::{Vec2, Vec3};
+
+use super::bezier::inward_sign;
+use super::teapot_data::{PATCHES, VERTICES};
+use super::{BicubicPatch, Mesh, parametric_normal};
+
+/// Number of patches in the classic data set.
+pub const TEAPOT_PATCH_COUNT: usize = PATCHES.len();
+
+/// +1 if ∂p/∂u × ∂p/∂v points out of the teapot for this data set's patch order, −1 if in.
+const OUTWARD: f32 = 1.0;
+
+/// The data's z-up point turned y-up by a proper rotation: (x, y, z) → (x, z, −y).
+fn y_up(p: [f32; 3]) -> Vec3 {
+    Vec3::new(p[0], p[2], -p[1])
+}
+
+/// The 32 patches, y-up, centred and uniformly scaled so the control net fits [−1, 1]³
+/// (the surface lies inside its control net's convex hull, so it fits too).
+#[must_use]
+pub fn teapot_patches() -> Vec<BicubicPatch> {
+    let (lo, hi) = VERTICES
+        .iter()
+        .map(|&p| y_up(p))
+        .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p), hi.max(p))
+        });
+    let centre = 0.5 * (lo + hi);
+    let half_extent = 0.5 * (hi - lo).max_element();
+    PATCHES
+        .iter()
+        .map(|indices| BicubicPatch {
+            control: std::array::from_fn(|row| {
+                std::array::from_fn(|col| (y_up(VERTICES[indices[row * 4 + col] as usize]) - centre) / half_extent)
+            }),
+        })
+        .collect()
+}
+
+/// The teapot tessellated into a `level` × `level` grid of quads per patch, with normals from
+/// the patch partials (the limit normal at the collapsed lid-top and bottom-centre points).
+/// Degenerate triangles at the collapsed points are dropped.
+#[must_use]
+pub fn teapot(level: u32) -> Mesh {
+    let level = level.max(1);
+    let row = level + 1;
+    let mut mesh = Mesh::default();
+    for patch in teapot_patches() {
+        let first = mesh.positions.len() as u32;
+        for i in 0..=level {
+            let v = i as f32 / level as f32;
+            for j in 0..=level {
+                let u = j as f32 / level as f32;
+                let d = patch.evaluate(u, v);
+                let n =
+                    parametric_normal(&d, Vec2::new(inward_sign(u), inward_sign(v))).map_or(Vec3::Y, |n| OUTWARD * n);
+                mesh.positions.push(d.p);
+                mesh.normals.push(n);
+            }
+        }
+        for i in 0..level {
+            for j in 0..level {
+                let a = first + i * row + j;
+                let (b, c, d) = (a + row, a + row + 1, a + 1);
+                if OUTWARD > 0.0 {
+                    mesh.push_triangle(a, c, b);
+                    mesh.push_triangle(a, d, c);
+                } else {
+                    mesh.push_triangle(a, b, c);
+                    mesh.push_triangle(a, c, d);
+                }
+            }
+        }
+    }
+    mesh
+}

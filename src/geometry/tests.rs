@@ -1,0 +1,258 @@
+//! Normals, tessellation and transforms, checked against the exact surfaces.
+
+use super::*;
+use glam::Vec3;
+
+/// Angle between two vectors, accurate near 0 (atan2 of |a × b| and a·b, not acos).
+fn angle(a: Vec3, b: Vec3) -> f32 {
+    let (a, b) = (a.normalize(), b.normalize());
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+fn assert_unit(n: Vec3, what: &str) {
+    assert!(
+        n.is_finite() && (n.length() - 1.0).abs() < 1e-5,
+        "{what}: {n} is not unit length"
+    );
+}
+
+#[test]
+fn plane_normal_follows_counter_clockwise_winding() {
+    let n = face_normal(Vec3::ZERO, Vec3::X, Vec3::Y).expect("proper triangle");
+    assert_eq!(n, Vec3::Z);
+    let flipped = face_normal(Vec3::ZERO, Vec3::Y, Vec3::X).expect("proper triangle");
+    assert_eq!(flipped, -Vec3::Z);
+    assert_eq!(face_normal(Vec3::ZERO, Vec3::X, 2.0 * Vec3::X), None, "collinear");
+    assert_eq!(face_normal(Vec3::ONE, Vec3::ONE, Vec3::ONE), None, "a point");
+}
+
+/// Largest angle between the mesh normals and the sphere's exact normal p.
+fn sphere_normal_error(bands: u32, method: SphereNormals) -> f32 {
+    let mesh = sphere(bands, method);
+    mesh.normals.iter().for_each(|&n| assert_unit(n, "sphere normal"));
+    mesh.positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(&p, &n)| angle(p, n))
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn sphere_gradient_and_parametric_normals_are_exact_including_poles() {
+    for bands in [2, 3, 8, 17, 64] {
+        assert!(
+            sphere_normal_error(bands, SphereNormals::Gradient) < 1e-5,
+            "gradient, {bands} bands"
+        );
+        assert!(
+            sphere_normal_error(bands, SphereNormals::Parametric) < 1e-5,
+            "parametric, {bands} bands"
+        );
+    }
+}
+
+#[test]
+fn sphere_pole_cross_product_vanishes_and_limit_normal_is_used() {
+    let pole = sphere_derivatives(std::f64::consts::FRAC_PI_2, 0.7);
+    assert!(
+        pole.du.cross(pole.dv).length() < 1e-6,
+        "∂p/∂u × ∂p/∂v is zero at the pole"
+    );
+    let n = parametric_normal(&pole, glam::Vec2::new(-1.0, 1.0)).expect("limit normal");
+    assert!((-n - Vec3::Y).length() < 1e-6, "outward limit normal is +y, got {}", -n);
+}
+
+#[test]
+fn sphere_averaged_and_face_normal_errors_shrink_with_tessellation() {
+    for bands in [4u32, 8, 16, 32, 64] {
+        let step = std::f32::consts::PI / bands as f32;
+        let averaged = sphere_normal_error(bands, SphereNormals::Averaged);
+        let face = sphere_normal_error(bands, SphereNormals::Face);
+        assert!(averaged < 0.2 * step, "averaged {averaged} rad at {bands} bands");
+        assert!(
+            face < 0.75 * step && face > 0.6 * step,
+            "face {face} rad at {bands} bands"
+        );
+    }
+}
+
+#[test]
+fn sphere_triangle_count_drops_degenerate_pole_triangles() {
+    for bands in [2u32, 5, 16] {
+        let mesh = sphere(bands, SphereNormals::Gradient);
+        assert_eq!(mesh.triangle_count() as u32, 4 * bands * bands - 4 * bands);
+        assert!(mesh.triangles().all(|[a, b, c]| face_normal(a, b, c).is_some()));
+        for [a, b, c] in mesh.triangles() {
+            let n = face_normal(a, b, c).expect("no degenerate triangles");
+            assert!(n.dot(a + b + c) > 0.0, "counter-clockwise from outside");
+        }
+    }
+}
+
+/// Möller–Trumbore: does the ray o + t d (t > 1e-4) cross the triangle?
+fn ray_hits(o: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> bool {
+    let (e1, e2) = (b - a, c - a);
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return false;
+    }
+    let s = o - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = d.dot(q) / det;
+    u >= 0.0 && v >= 0.0 && u + v <= 1.0 && e2.dot(q) / det > 1e-4
+}
+
+#[test]
+fn teapot_normals_are_finite_unit_and_outward() {
+    let mesh = teapot(8);
+    mesh.normals.iter().for_each(|&n| assert_unit(n, "teapot normal"));
+    let (lo, hi) = mesh.bounds();
+    assert!(
+        lo.cmpge(Vec3::splat(-1.0)).all() && hi.cmple(Vec3::splat(1.0)).all(),
+        "fits [-1,1]³: {lo} {hi}"
+    );
+    // A ray leaving along an outward normal crosses the surface an even number of times
+    // (usually none). The teapot is not closed (lid gap, spout mouth) and its handle and spout
+    // run into the body untrimmed, so a few points fail; a flipped patch fails nearly everywhere.
+    let triangles: Vec<[Vec3; 3]> = mesh.triangles().collect();
+    let per_patch = mesh.positions.len() / TEAPOT_PATCH_COUNT;
+    for patch in 0..TEAPOT_PATCH_COUNT {
+        let samples: Vec<usize> = (patch * per_patch..(patch + 1) * per_patch).step_by(3).collect();
+        let inward = samples
+            .iter()
+            .filter(|&&i| {
+                let (p, n) = (mesh.positions[i], mesh.normals[i]);
+                triangles.iter().filter(|&&t| ray_hits(p + 1e-3 * n, n, t)).count() % 2 == 1
+            })
+            .count();
+        assert!(
+            inward * 3 < samples.len(),
+            "patch {patch}: {inward} of {} normals point inward",
+            samples.len()
+        );
+    }
+    for [a, b, c] in mesh.triangles() {
+        let face = face_normal(a, b, c).expect("degenerate triangles dropped");
+        let i = mesh.positions.iter().position(|&p| p == a).expect("corner exists");
+        assert!(face.dot(mesh.normals[i]) > -0.5, "winding agrees with the normals");
+    }
+}
+
+#[test]
+fn teapot_collapsed_points_get_limit_normals() {
+    let mesh = teapot(6);
+    let (lo, hi) = mesh.bounds();
+    for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
+        if p.x.abs() < 1e-6 && p.z.abs() < 1e-6 {
+            let up = if (p.y - hi.y).abs() < 1e-5 { Vec3::Y } else { -Vec3::Y };
+            assert!(
+                (p.y - hi.y).abs() < 1e-5 || (p.y - lo.y).abs() < 1e-5,
+                "on the axis only at lid top and bottom"
+            );
+            assert!(angle(n, up) < 1e-3, "normal {n} at {p}");
+        }
+    }
+}
+
+#[test]
+fn teapot_shared_patch_edges_match_exactly() {
+    let patches = teapot_patches();
+    // Control-point indices along each side: v = 0 (row 0), u = 1 (column 3), v = 1 (row 3), u = 0 (column 0).
+    let side_indices = |k: usize, side: usize| -> [u16; 4] {
+        let p = super::teapot_data::PATCHES[k];
+        [
+            [p[0], p[1], p[2], p[3]],
+            [p[3], p[7], p[11], p[15]],
+            [p[12], p[13], p[14], p[15]],
+            [p[0], p[4], p[8], p[12]],
+        ][side]
+    };
+    let edge = |k: usize, side: usize, t: f32| {
+        let (u, v) = [(t, 0.0), (1.0, t), (t, 1.0), (0.0, t)][side];
+        patches[k].evaluate(u, v).p
+    };
+    let edge_points = |k: usize, side: usize| [0.0, 0.5, 1.0].map(|t| edge(k, side, t));
+    let mut shared = 0;
+    for a in 0..patches.len() {
+        for b in a + 1..patches.len() {
+            for sa in 0..4 {
+                for sb in 0..4 {
+                    let (ia, ib) = (side_indices(a, sa), side_indices(b, sb));
+                    let mut ib_reversed = ib;
+                    ib_reversed.reverse();
+                    let collapsed = ia.iter().all(|&i| i == ia[0]);
+                    if !collapsed && (ia == ib || ia == ib_reversed) {
+                        shared += 1;
+                        let reversed = ia != ib;
+                        let (pa, pb) = (edge_points(a, sa), edge_points(b, sb));
+                        assert!(
+                            pa[0] == if reversed { pb[2] } else { pb[0] },
+                            "edge ends of {a} and {b} are bit-identical"
+                        );
+                        for t in [0.1f32, 0.25, 0.5, 0.75, 0.9] {
+                            let tb = if reversed { 1.0 - t } else { t };
+                            assert!(
+                                (edge(a, sa, t) - edge(b, sb, tb)).length() < 1e-6,
+                                "crack between patches {a} and {b}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(shared >= 48, "found {shared} shared edges");
+}
+
+#[test]
+fn teapot_level_sets_the_grid() {
+    for level in [2u32, 4, 10] {
+        let mesh = teapot(level);
+        assert_eq!(mesh.positions.len() as u32, 32 * (level + 1) * (level + 1));
+        // 8 collapsed-edge patches lose one triangle per column on that edge.
+        assert_eq!(mesh.triangle_count() as u32, 32 * 2 * level * level - 8 * level);
+    }
+}
+
+#[test]
+fn scaled_sphere_normals_follow_ellipsoid_gradient() {
+    let transform = Transform {
+        translate: Vec3::new(1.0, -2.0, 0.5),
+        scale: Vec3::new(2.0, 0.5, 1.0),
+        rotate_deg: Vec3::ZERO,
+    };
+    let mesh = sphere(12, SphereNormals::Gradient).transformed(&transform);
+    let (a, b, c) = (2.0f32, 0.5f32, 1.0f32);
+    for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
+        let q = p - transform.translate;
+        assert!(
+            ((q.x / a).powi(2) + (q.y / b).powi(2) + (q.z / c).powi(2) - 1.0).abs() < 1e-5,
+            "on the ellipsoid"
+        );
+        let gradient = Vec3::new(q.x / (a * a), q.y / (b * b), q.z / (c * c));
+        assert!(angle(n, gradient) < 1e-4, "normal {n} vs gradient {gradient}");
+    }
+    let naive = transform
+        .world_from_object()
+        .transform_vector3(Vec3::new(1.0, 1.0, 0.0).normalize());
+    // At p = (1, 1, 0)/√2 the true normal is along (1/a, 1/b, 0); the plain matrix gives (a, b, 0).
+    assert!(
+        angle(naive, Vec3::new(1.0 / a, 1.0 / b, 0.0)) > 0.5,
+        "the plain matrix is wrong"
+    );
+}
+
+#[test]
+fn rotation_turns_normals_with_the_object() {
+    let transform = Transform {
+        rotate_deg: Vec3::new(0.0, 90.0, 0.0),
+        ..Transform::default()
+    };
+    let n = transform.normal_matrix() * Vec3::Z;
+    assert!(
+        (n - Vec3::X).length() < 1e-6,
+        "rotating +z by 90° about y gives +x, got {n}"
+    );
+}

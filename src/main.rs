@@ -1,0 +1,43 @@
+//! The `shading-explorer` command: a thin layer over the library.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use shading_explorer::cli;
+
+/// Explore the Phong and modified Phong (Blinn) lighting models on spheres and Utah teapots.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate the lighting model at one surface point and print every term.
+    Eval(cli::EvalArgs),
+    /// Render a scene to a PNG file.
+    Render(cli::RenderArgs),
+}
+
+fn main() -> ExitCode {
+    let args = Cli::parse();
+    let result = match &args.command {
+        Some(Command::Eval(a)) => cli::eval(a),
+        Some(Command::Render(a)) => cli::render(a),
+        None => Err(anyhow::anyhow!(
+            "no command given; try `shading-explorer render -o out.png` or `--help`"
+        )),
+    };
+    match result {
+        Ok(text) => {
+            println!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

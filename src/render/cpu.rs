@@ -1,0 +1,363 @@
+//! The CPU reference renderer: analytic ray-cast spheres (the ground truth) and a z-buffered
+//! rasterizer for meshes, per-vertex (Gouraud) or per-fragment, deterministic and parallel over rows.
+
+use glam::{Mat4, Vec3, Vec4};
+use rayon::prelude::*;
+
+use super::{DrawObject, View, draw_objects, to_rgba8};
+use crate::scene::{Scene, ShadingFrequency, Shape};
+use crate::shading::{Lighting, Material, clamp_color, shade};
+
+/// How the CPU renderer draws spheres.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SphereMode {
+    /// Tessellated like every other mesh (what the GPU renderer draws).
+    #[default]
+    Tessellated,
+    /// Ray-cast against the exact (transformed) sphere, shaded per pixel with the exact normal.
+    Exact,
+}
+
+/// A rendered frame: 8-bit colours and, per pixel, the object index drawn there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// RGBA8 pixels, row 0 at the top.
+    pub pixels: Vec<[u8; 4]>,
+    /// Object index per pixel; [`Frame::BACKGROUND`] where nothing was drawn.
+    pub objects: Vec<u32>,
+}
+
+impl Frame {
+    /// Marks a background pixel in [`Frame::objects`].
+    pub const BACKGROUND: u32 = u32::MAX;
+
+    /// The frame as an image.
+    #[must_use]
+    pub fn to_image(&self) -> image::RgbaImage {
+        let bytes = self.pixels.iter().flatten().copied().collect();
+        image::RgbaImage::from_raw(self.width, self.height, bytes).expect("width × height RGBA pixels")
+    }
+
+    /// The pixel at column `x`, row `y`.
+    #[must_use]
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+}
+
+/// A vertex after the vertex stage: clip position and what gets interpolated.
+#[derive(Clone, Copy, Debug)]
+struct ClipVertex {
+    clip: Vec4,
+    position: Vec3,
+    normal: Vec3,
+    color: Vec3,
+}
+
+impl ClipVertex {
+    fn lerp(&self, other: &ClipVertex, t: f32) -> ClipVertex {
+        ClipVertex {
+            clip: self.clip.lerp(other.clip, t),
+            position: self.position.lerp(other.position, t),
+            normal: self.normal.lerp(other.normal, t),
+            color: self.color.lerp(other.color, t),
+        }
+    }
+}
+
+/// A vertex on screen: pixel coordinates, depth, 1/w and attributes divided by w.
+#[derive(Clone, Copy, Debug)]
+struct ScreenVertex {
+    x: f32,
+    y: f32,
+    depth: f32,
+    inv_w: f32,
+    position: Vec3,
+    normal: Vec3,
+    color: Vec3,
+}
+
+/// A triangle ready to rasterize.
+#[derive(Clone, Copy, Debug)]
+struct ScreenTriangle {
+    v: [ScreenVertex; 3],
+    object: u32,
+    rows: (u32, u32),
+}
+
+/// Renders `scene` at `width` × `height`.
+#[must_use]
+pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Frame {
+    let view = View::new(scene, width, height);
+    let lights = scene.lights();
+    let lighting = scene.lighting(&lights);
+    let objects = draw_objects(scene, &view);
+    let rasterized: Vec<&DrawObject> = objects
+        .iter()
+        .filter(|o| !(spheres == SphereMode::Exact && scene.objects[o.index].shape == Shape::Sphere))
+        .collect();
+    let triangles = screen_triangles(&rasterized, &view, &lighting, scene.shading);
+    let exact_spheres: Vec<(usize, Mat4, Material)> = match spheres {
+        SphereMode::Tessellated => Vec::new(),
+        SphereMode::Exact => objects
+            .iter()
+            .filter(|o| scene.objects[o.index].shape == Shape::Sphere)
+            .map(|o| {
+                (
+                    o.index,
+                    scene.objects[o.index].transform().world_from_object(),
+                    o.material,
+                )
+            })
+            .collect(),
+    };
+    let materials: Vec<Material> = scene.objects.iter().map(|o| o.material()).collect();
+    let background = to_rgba8(scene.background);
+    let size = (width * height) as usize;
+    let mut pixels = vec![background; size];
+    let mut ids = vec![Frame::BACKGROUND; size];
+    let mut depth = vec![f32::INFINITY; size];
+    const BAND: usize = 8;
+    let band_len = BAND * width as usize;
+    pixels
+        .par_chunks_mut(band_len)
+        .zip(ids.par_chunks_mut(band_len))
+        .zip(depth.par_chunks_mut(band_len))
+        .enumerate()
+        .for_each(|(band, ((pixels, ids), depth))| {
+            let mut target = Band {
+                width,
+                first_row: (band * BAND) as u32,
+                pixels,
+                ids,
+                depth,
+            };
+            for (index, world_from_object, material) in &exact_spheres {
+                target.ray_cast_sphere(&view, &lighting, *index as u32, world_from_object, material);
+            }
+            for triangle in &triangles {
+                target.rasterize(triangle, &lighting, &materials, scene.shading);
+            }
+        });
+    Frame {
+        width,
+        height,
+        pixels,
+        objects: ids,
+    }
+}
+
+/// Vertex stage and clipping: every triangle of every object, on screen.
+fn screen_triangles(
+    objects: &[&DrawObject],
+    view: &View,
+    lighting: &Lighting<'_>,
+    frequency: ShadingFrequency,
+) -> Vec<ScreenTriangle> {
+    let mut out = Vec::new();
+    for object in objects {
+        let mesh = &object.mesh;
+        let vertices: Vec<ClipVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(&position, &normal)| ClipVertex {
+                clip: view.clip(position),
+                position,
+                normal,
+                color: match frequency {
+                    ShadingFrequency::Vertex => clamp_color(shade(lighting, &object.material, position, normal)),
+                    ShadingFrequency::Fragment => Vec3::ZERO,
+                },
+            })
+            .collect();
+        for t in mesh.indices.chunks_exact(3) {
+            let corners = [0, 1, 2].map(|k| vertices[t[k] as usize]);
+            for triangle in clip_near(corners) {
+                if let Some(s) = to_screen(&triangle, view, object.index as u32) {
+                    out.push(s);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Clips a triangle against the near plane z ≥ 0 (clip space); returns 0, 1 or 2 triangles.
+fn clip_near(v: [ClipVertex; 3]) -> Vec<[ClipVertex; 3]> {
+    if v.iter().all(|c| c.clip.z >= 0.0) {
+        return vec![v];
+    }
+    let mut polygon = Vec::with_capacity(4);
+    for k in 0..3 {
+        let (a, b) = (&v[k], &v[(k + 1) % 3]);
+        if a.clip.z >= 0.0 {
+            polygon.push(*a);
+        }
+        if (a.clip.z >= 0.0) != (b.clip.z >= 0.0) {
+            polygon.push(a.lerp(b, a.clip.z / (a.clip.z - b.clip.z)));
+        }
+    }
+    (1..polygon.len().saturating_sub(1))
+        .map(|k| [polygon[0], polygon[k], polygon[k + 1]])
+        .collect()
+}
+
+fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32) -> Option<ScreenTriangle> {
+    let s = v.map(|c| {
+        let inv_w = 1.0 / c.clip.w;
+        ScreenVertex {
+            x: (c.clip.x * inv_w + 1.0) * 0.5 * view.width as f32,
+            y: (1.0 - c.clip.y * inv_w) * 0.5 * view.height as f32,
+            depth: c.clip.z * inv_w,
+            inv_w,
+            position: c.position * inv_w,
+            normal: c.normal * inv_w,
+            color: c.color * inv_w,
+        }
+    });
+    let (y_min, y_max) = s.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p.y), hi.max(p.y))
+    });
+    if !(y_min.is_finite() && y_max.is_finite()) || y_max < 0.0 || y_min > view.height as f32 {
+        return None;
+    }
+    let rows = (y_min.max(0.0).floor() as u32, (y_max.ceil() as u32).min(view.height));
+    Some(ScreenTriangle { v: s, object, rows })
+}
+
+/// Edge function: twice the signed area of (a, b, p).
+fn edge(a: (f32, f32), b: (f32, f32), p: (f32, f32)) -> f32 {
+    (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
+}
+
+/// Top-left fill rule: a pixel centre exactly on an edge belongs to one triangle only.
+fn owns_edge(a: (f32, f32), b: (f32, f32)) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    dy < 0.0 || (dy == 0.0 && dx > 0.0)
+}
+
+/// A band of rows of the frame, owned by one thread.
+struct Band<'a> {
+    width: u32,
+    first_row: u32,
+    pixels: &'a mut [[u8; 4]],
+    ids: &'a mut [u32],
+    depth: &'a mut [f32],
+}
+
+impl Band<'_> {
+    fn rows(&self) -> std::ops::Range<u32> {
+        self.first_row..self.first_row + (self.ids.len() as u32 / self.width)
+    }
+
+    /// Depth test and write.
+    fn write(&mut self, x: u32, y: u32, depth: f32, object: u32, color: Vec3) {
+        let i = ((y - self.first_row) * self.width + x) as usize;
+        if depth < self.depth[i] && (0.0..=1.0).contains(&depth) {
+            self.depth[i] = depth;
+            self.ids[i] = object;
+            self.pixels[i] = to_rgba8(color);
+        }
+    }
+
+    fn rasterize(
+        &mut self,
+        t: &ScreenTriangle,
+        lighting: &Lighting<'_>,
+        materials: &[Material],
+        frequency: ShadingFrequency,
+    ) {
+        let rows = self.rows();
+        let (y0, y1) = (t.rows.0.max(rows.start), t.rows.1.min(rows.end));
+        if y0 >= y1 {
+            return;
+        }
+        let mut v = t.v;
+        let p = v.map(|s| (s.x, s.y));
+        let area = edge(p[0], p[1], p[2]);
+        if area == 0.0 || !area.is_finite() {
+            return;
+        }
+        if area < 0.0 {
+            v.swap(1, 2);
+        }
+        let p = v.map(|s| (s.x, s.y));
+        let area = area.abs();
+        let x_min = p.iter().map(|q| q.0).fold(f32::INFINITY, f32::min).max(0.0).floor() as u32;
+        let x_max = (p.iter().map(|q| q.0).fold(f32::NEG_INFINITY, f32::max).ceil().max(0.0) as u32).min(self.width);
+        let owns = [owns_edge(p[1], p[2]), owns_edge(p[2], p[0]), owns_edge(p[0], p[1])];
+        let material = &materials[t.object as usize];
+        for y in y0..y1 {
+            for x in x_min..x_max {
+                let c = (x as f32 + 0.5, y as f32 + 0.5);
+                let e = [edge(p[1], p[2], c), edge(p[2], p[0], c), edge(p[0], p[1], c)];
+                let inside = (0..3).all(|k| e[k] > 0.0 || (e[k] == 0.0 && owns[k]));
+                if !inside {
+                    continue;
+                }
+                let b = e.map(|w| w / area);
+                let depth = b[0] * v[0].depth + b[1] * v[1].depth + b[2] * v[2].depth;
+                let inv_w = b[0] * v[0].inv_w + b[1] * v[1].inv_w + b[2] * v[2].inv_w;
+                let interpolate =
+                    |f: fn(&ScreenVertex) -> Vec3| (b[0] * f(&v[0]) + b[1] * f(&v[1]) + b[2] * f(&v[2])) / inv_w;
+                let color = match frequency {
+                    ShadingFrequency::Vertex => interpolate(|s| s.color),
+                    ShadingFrequency::Fragment => clamp_color(shade(
+                        lighting,
+                        material,
+                        interpolate(|s| s.position),
+                        interpolate(|s| s.normal),
+                    )),
+                };
+                self.write(x, y, depth, t.object, color);
+            }
+        }
+    }
+
+    /// Ray-casts the exact sphere world_from_object · (unit sphere) into this band.
+    fn ray_cast_sphere(
+        &mut self,
+        view: &View,
+        lighting: &Lighting<'_>,
+        object: u32,
+        world_from_object: &Mat4,
+        material: &Material,
+    ) {
+        let object_from_world = world_from_object.inverse();
+        let normal_matrix = object_from_world.transpose();
+        for y in self.rows() {
+            for x in 0..self.width {
+                let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
+                let o = object_from_world.transform_point3(origin);
+                let d = object_from_world.transform_vector3(direction);
+                let Some(t) = unit_sphere_hit(o, d) else { continue };
+                let p_object = o + t * d;
+                let position = world_from_object.transform_point3(p_object);
+                let normal = normal_matrix.transform_vector3(p_object);
+                let clip = view.clip(position);
+                let color = clamp_color(shade(lighting, material, position, normal));
+                self.write(x, y, clip.z / clip.w, object, color);
+            }
+        }
+    }
+}
+
+/// Nearest t ≥ 0 with |o + t d| = 1, if any.
+fn unit_sphere_hit(o: Vec3, d: Vec3) -> Option<f32> {
+    let a = d.dot(d);
+    let half_b = o.dot(d);
+    let c = o.dot(o) - 1.0;
+    let discriminant = half_b * half_b - a * c;
+    if discriminant < 0.0 {
+        return None;
+    }
+    let root = discriminant.sqrt();
+    [(-half_b - root) / a, (-half_b + root) / a]
+        .into_iter()
+        .find(|&t| t >= 0.0)
+}

@@ -1,0 +1,169 @@
+//! Reading and writing scene files, with errors that point at the file, line, column and field.
+
+use std::ops::Range;
+use std::path::Path;
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use super::{FieldError, Scene};
+
+/// Why a scene could not be read: where, which field, and what is allowed.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub struct SceneError {
+    /// The file (or a name such as `<built-in>`).
+    pub file: String,
+    /// 1-based line and column of the offending text, when known.
+    pub location: Option<(usize, usize)>,
+    /// Field path such as `objects[1].material.shininess`, when known.
+    pub path: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some((line, column)) = self.location {
+            write!(f, ":{line}:{column}")?;
+        }
+        if let Some(path) = &self.path {
+            write!(f, ": {path}")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+/// Reads and validates the scene file at `path`.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: file.clone(),
+        location: None,
+        path: None,
+        message: format!("cannot read the file: {e}"),
+    })?;
+    parse(&text, &file)
+}
+
+/// Parses and validates scene text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
+    let error = |span: Option<Range<usize>>, path: Option<String>, message: String| SceneError {
+        file: file.to_owned(),
+        location: span.map(|s| line_column(text, s.start)),
+        path,
+        message,
+    };
+    let tree = DeTable::parse(text).map_err(|e| error(e.span(), None, e.message().to_owned()))?;
+    let scene: Scene = toml::from_str(text).map_err(|e| {
+        let path = e
+            .span()
+            .and_then(|s| path_at(tree.get_ref(), s.start))
+            .filter(|p| !p.is_empty());
+        error(e.span(), path, e.message().trim().to_owned())
+    })?;
+    scene
+        .validate()
+        .map_err(|FieldError { path, message }| error(span_of(tree.get_ref(), &path), Some(path), message))?;
+    Ok(scene)
+}
+
+/// Writes `scene` to `path` through a temporary file and a rename, so a failed write never
+/// leaves a half-written file where a good one was.
+pub fn save(scene: &Scene, path: &Path) -> std::io::Result<()> {
+    write_atomically(path, scene.to_toml().as_bytes())
+}
+
+/// Writes `bytes` to a temporary file beside `path`, then renames it over `path`.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut temporary = path.as_os_str().to_owned();
+    temporary.push(format!(".tmp{}", std::process::id()));
+    let temporary = std::path::PathBuf::from(temporary);
+    std::fs::write(&temporary, bytes)
+        .and_then(|()| std::fs::rename(&temporary, path))
+        .inspect_err(|_| {
+            std::fs::remove_file(&temporary).ok();
+        })
+}
+
+/// 1-based line and column (in characters) of byte offset `at`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let before = &text[..at.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// One step of a field path.
+enum Step<'a> {
+    Key(&'a str),
+    Index(usize),
+}
+
+/// Splits `objects[1].material.shininess` into its steps.
+fn steps(path: &str) -> Vec<Step<'_>> {
+    let mut out = Vec::new();
+    for part in path.split('.') {
+        let (key, indices) = part.split_once('[').map_or((part, ""), |(k, rest)| (k, rest));
+        out.push(Step::Key(key));
+        for index in indices.split('[') {
+            if let Ok(i) = index.trim_end_matches(']').parse() {
+                out.push(Step::Index(i));
+            }
+        }
+    }
+    out
+}
+
+fn child<'t, 'i>(value: &'t DeValue<'i>, step: &Step<'_>) -> Option<&'t Spanned<DeValue<'i>>> {
+    match (value, step) {
+        (DeValue::Table(table), Step::Key(key)) => {
+            table.iter().find(|(k, _)| k.get_ref().as_ref() == *key).map(|(_, v)| v)
+        }
+        (DeValue::Array(array), Step::Index(i)) => array.get(*i),
+        _ => None,
+    }
+}
+
+/// Span of the deepest part of `path` present in the file (a default-filled field has none).
+fn span_of(root: &DeTable<'_>, path: &str) -> Option<Range<usize>> {
+    let steps = steps(path);
+    let (Step::Key(first), rest) = steps.split_first()? else {
+        return None;
+    };
+    let mut node = root
+        .iter()
+        .find(|(k, _)| k.get_ref().as_ref() == *first)
+        .map(|(_, v)| v)?;
+    for step in rest {
+        match child(node.get_ref(), step) {
+            Some(next) => node = next,
+            None => break,
+        }
+    }
+    Some(node.span())
+}
+
+/// The field path of the deepest key or value whose text contains byte offset `at`.
+fn path_at(root: &DeTable<'_>, at: usize) -> Option<String> {
+    root.iter().find_map(|(key, value)| {
+        if key.span().contains(&at) {
+            return Some(key.get_ref().to_string());
+        }
+        path_below(value, at).map(|rest| format!("{}{rest}", key.get_ref()))
+    })
+}
+
+/// The rest of the path (`""`, `".x"`, `"[1].y"`) inside `value` down to offset `at`.
+/// Tables and arrays are searched by content: an array-of-tables item spans only its header.
+fn path_below(value: &Spanned<DeValue<'_>>, at: usize) -> Option<String> {
+    let inner = match value.get_ref() {
+        DeValue::Table(table) => path_at(table, at).map(|p| format!(".{p}")),
+        DeValue::Array(array) => array
+            .iter()
+            .enumerate()
+            .find_map(|(i, item)| path_below(item, at).map(|rest| format!("[{i}]{rest}"))),
+        _ => None,
+    };
+    inner.or_else(|| value.span().contains(&at).then(String::new))
+}

@@ -1,0 +1,394 @@
+//! The scene format (TOML): what the app saves and loads and the CLI renders.
+//!
+//! Every field has a default, so a file names only what it changes; unknown keys are errors.
+//! [`load`] reads and validates a file; [`Scene::to_toml`] writes one back.
+
+mod load;
+mod presets;
+mod validate;
+
+pub use load::{SceneError, load, parse, save, write_atomically};
+pub use presets::{DEFAULT_PRESET, preset_material, preset_names, red_book_names};
+pub use validate::{FieldError, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION};
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::geometry::{SphereNormals, Transform};
+use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer};
+
+/// Where lighting is computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShadingFrequency {
+    /// Per fragment: interpolated normals, renormalized, lit per pixel.
+    #[default]
+    Fragment,
+    /// Per vertex (Gouraud): lit at the vertices, colours interpolated.
+    Vertex,
+}
+
+/// How v is found: toward the eye, or one constant direction (OpenGL's default).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ViewerMode {
+    /// v points from each surface point to the eye.
+    #[default]
+    Local,
+    /// v is the constant unit vector from the target toward the eye.
+    Infinite,
+}
+
+/// Camera projection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Projection {
+    /// Perspective with vertical field of view `fov_y_deg`.
+    #[default]
+    Perspective,
+    /// Orthographic showing `ortho_height` world units vertically.
+    Orthographic,
+}
+
+/// A look-at camera.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Camera {
+    /// Eye position.
+    pub eye: Vec3,
+    /// Point looked at.
+    pub target: Vec3,
+    /// Up direction (not parallel to the view direction).
+    pub up: Vec3,
+    /// Perspective or orthographic.
+    pub projection: Projection,
+    /// Vertical field of view in degrees, in (0, 180).
+    pub fov_y_deg: f32,
+    /// Visible height in world units (orthographic).
+    pub ortho_height: f32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Perspective,
+            fov_y_deg: 45.0,
+            ortho_height: 6.0,
+        }
+    }
+}
+
+/// A light as the file writes it: exactly one of `position` (point) or `direction` (directional).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LightSpec {
+    /// Position of a point light.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<Vec3>,
+    /// Direction toward a light at infinity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direction: Option<Vec3>,
+    /// I_a.
+    pub ambient: Vec3,
+    /// I_d.
+    pub diffuse: Vec3,
+    /// I_s.
+    pub specular: Vec3,
+    /// (a, b, c) of f(d) = 1/(a + b d + c d²).
+    pub attenuation: Vec3,
+}
+
+impl Default for LightSpec {
+    /// A white light with neither position nor direction: a file must give one of them.
+    fn default() -> Self {
+        Self {
+            position: None,
+            direction: None,
+            ambient: Vec3::splat(0.2),
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            attenuation: Vec3::new(1.0, 0.0, 0.0),
+        }
+    }
+}
+
+impl LightSpec {
+    /// A white point light at `position`.
+    #[must_use]
+    pub fn point(position: Vec3) -> Self {
+        Self {
+            position: Some(position),
+            ..Self::default()
+        }
+    }
+
+    /// The shading core's light (a valid spec has exactly one of position and direction).
+    #[must_use]
+    pub fn to_light(&self) -> Light {
+        let kind = match (self.position, self.direction) {
+            (_, Some(direction)) => LightKind::Directional(direction),
+            (Some(position), None) => LightKind::Point(position),
+            (None, None) => LightKind::Directional(Vec3::Z),
+        };
+        Light {
+            kind,
+            ambient: self.ambient,
+            diffuse: self.diffuse,
+            specular: self.specular,
+            attenuation: self.attenuation,
+        }
+    }
+}
+
+/// Shapes an object can have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// The unit sphere.
+    #[default]
+    Sphere,
+    /// The Utah teapot, fitted into [−1, 1]³.
+    Teapot,
+}
+
+/// How finely an object is tessellated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Tessellation {
+    /// Chosen per frame from the object's size on screen.
+    #[default]
+    Auto,
+    /// Latitude bands (sphere) or quads per patch side (teapot).
+    Level(i64),
+}
+
+impl Serialize for Tessellation {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Tessellation::Auto => serializer.serialize_str("auto"),
+            Tessellation::Level(level) => serializer.serialize_i64(*level),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Tessellation {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Level(i64),
+            Word(String),
+        }
+        match Raw::deserialize(deserializer) {
+            Ok(Raw::Level(level)) => Ok(Tessellation::Level(level)),
+            Ok(Raw::Word(word)) if word == "auto" => Ok(Tessellation::Auto),
+            _ => Err(serde::de::Error::custom(
+                "tessellation must be \"auto\" or a whole number",
+            )),
+        }
+    }
+}
+
+/// A material as the file writes it: an optional preset, and fields that override it.
+#[derive(Clone, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MaterialSpec {
+    /// Preset to start from ([`preset_names`]); [`DEFAULT_PRESET`] when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
+    /// k_a.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ambient: Option<Vec3>,
+    /// k_d.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diffuse: Option<Vec3>,
+    /// k_s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub specular: Option<Vec3>,
+    /// Emission.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub emission: Option<Vec3>,
+    /// α.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shininess: Option<f32>,
+    /// β; when absent, β = 4α (the coplanar match of the halfway angle).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub halfway_exponent: Option<f32>,
+}
+
+impl MaterialSpec {
+    /// The material: the preset's values with this spec's fields on top; `None` for an unknown preset.
+    #[must_use]
+    pub fn resolve(&self) -> Option<Material> {
+        let base = preset_material(self.preset.as_deref().unwrap_or(DEFAULT_PRESET))?;
+        let shininess = self.shininess.unwrap_or(base.shininess);
+        Some(Material {
+            ambient: self.ambient.unwrap_or(base.ambient),
+            diffuse: self.diffuse.unwrap_or(base.diffuse),
+            specular: self.specular.unwrap_or(base.specular),
+            emission: self.emission.unwrap_or(base.emission),
+            shininess,
+            halfway_exponent: self.halfway_exponent.unwrap_or(4.0 * shininess),
+        })
+    }
+
+    /// A spec that names `preset` and nothing else.
+    #[must_use]
+    pub fn from_preset(preset: &str) -> Self {
+        Self {
+            preset: Some(preset.to_owned()),
+            ..Self::default()
+        }
+    }
+}
+
+/// One object of the scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// Sphere or teapot.
+    pub shape: Shape,
+    /// Translation.
+    pub translate: Vec3,
+    /// Scale along the object's axes, each in [0.001, 1000].
+    pub scale: Vec3,
+    /// Rotation about x, then y, then z, in degrees.
+    pub rotate_deg: Vec3,
+    /// `"auto"` or a level.
+    pub tessellation: Tessellation,
+    /// How a sphere's normals are found (ignored for teapots).
+    pub normals: SphereNormals,
+    /// The material.
+    pub material: MaterialSpec,
+}
+
+impl Default for ObjectSpec {
+    fn default() -> Self {
+        Self {
+            shape: Shape::Sphere,
+            translate: Vec3::ZERO,
+            scale: Vec3::ONE,
+            rotate_deg: Vec3::ZERO,
+            tessellation: Tessellation::Auto,
+            normals: SphereNormals::Gradient,
+            material: MaterialSpec::default(),
+        }
+    }
+}
+
+impl ObjectSpec {
+    /// The object's transform.
+    #[must_use]
+    pub fn transform(&self) -> Transform {
+        Transform {
+            translate: self.translate,
+            scale: self.scale,
+            rotate_deg: self.rotate_deg,
+        }
+    }
+
+    /// The resolved material; the default preset if the spec names an unknown one (validation
+    /// rejects such files, so this happens only for hand-built scenes).
+    #[must_use]
+    pub fn material(&self) -> Material {
+        self.material
+            .resolve()
+            .or_else(|| preset_material(DEFAULT_PRESET))
+            .expect("the default preset exists")
+    }
+}
+
+/// A whole scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scene {
+    /// Phong or Blinn.
+    pub model: Model,
+    /// Per fragment or per vertex.
+    pub shading: ShadingFrequency,
+    /// Lecture or OpenGL attenuation of the per-light ambient term.
+    pub convention: Convention,
+    /// Local or infinite viewer.
+    pub viewer: ViewerMode,
+    /// Background colour.
+    pub background: Vec3,
+    /// Global ambient light A.
+    pub global_ambient: Vec3,
+    /// The camera.
+    pub camera: Camera,
+    /// The lights, at most [`MAX_LIGHTS`].
+    pub lights: Vec<LightSpec>,
+    /// The objects, at most [`MAX_OBJECTS`].
+    pub objects: Vec<ObjectSpec>,
+}
+
+impl Default for Scene {
+    /// The built-in scene: a gold sphere and a teapot, one white point light.
+    fn default() -> Self {
+        Self {
+            model: Model::Blinn,
+            shading: ShadingFrequency::Fragment,
+            convention: Convention::Lecture,
+            viewer: ViewerMode::Local,
+            background: Vec3::splat(0.08),
+            global_ambient: Vec3::ZERO,
+            camera: Camera::default(),
+            lights: vec![LightSpec::point(Vec3::new(5.0, 5.0, 5.0))],
+            objects: vec![
+                ObjectSpec {
+                    translate: Vec3::new(-1.25, 0.0, 0.0),
+                    material: MaterialSpec::from_preset("gold"),
+                    ..ObjectSpec::default()
+                },
+                ObjectSpec {
+                    shape: Shape::Teapot,
+                    translate: Vec3::new(1.3, -0.1, 0.0),
+                    scale: Vec3::splat(1.2),
+                    rotate_deg: Vec3::new(0.0, -30.0, 0.0),
+                    material: MaterialSpec::from_preset("plain"),
+                    ..ObjectSpec::default()
+                },
+            ],
+        }
+    }
+}
+
+impl Scene {
+    /// The shading core's lights.
+    #[must_use]
+    pub fn lights(&self) -> Vec<Light> {
+        self.lights.iter().map(LightSpec::to_light).collect()
+    }
+
+    /// The viewer as the shading core sees it.
+    #[must_use]
+    pub fn viewer(&self) -> Viewer {
+        match self.viewer {
+            ViewerMode::Local => Viewer::Local(self.camera.eye),
+            ViewerMode::Infinite => Viewer::Infinite(self.camera.eye - self.camera.target),
+        }
+    }
+
+    /// Model, convention, viewer and global ambient over the given lights.
+    #[must_use]
+    pub fn lighting<'a>(&self, lights: &'a [Light]) -> Lighting<'a> {
+        Lighting {
+            model: self.model,
+            convention: self.convention,
+            viewer: self.viewer(),
+            global_ambient: self.global_ambient,
+            lights,
+        }
+    }
+
+    /// The scene as TOML text in the file format.
+    #[must_use]
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).expect("every scene field serializes to TOML")
+    }
+}
+
+#[cfg(test)]
+mod tests;

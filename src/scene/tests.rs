@@ -1,0 +1,190 @@
+//! Scene files: defaults, presets, validation messages with their locations, round trips.
+
+use super::*;
+
+fn parse_err(text: &str) -> SceneError {
+    parse(text, "test.toml").expect_err("the scene must be rejected")
+}
+
+#[test]
+fn empty_file_is_the_default_scene() {
+    assert_eq!(parse("", "empty.toml").expect("valid"), Scene::default());
+}
+
+#[test]
+fn default_scene_round_trips_through_toml() {
+    let scene = Scene::default();
+    let text = scene.to_toml();
+    assert_eq!(parse(&text, "round.toml").expect("valid"), scene);
+}
+
+#[test]
+fn issue_example_parses_with_preset_overrides() {
+    let text = r#"
+model = "blinn"
+shading = "fragment"
+convention = "lecture"
+viewer = "local"
+background = [0.0, 0.0, 0.0]
+global_ambient = [0.0, 0.0, 0.0]
+
+[camera]
+eye = [0.0, 0.0, 5.0]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+projection = "perspective"
+fov_y_deg = 45.0
+
+[[lights]]
+position = [5.0, 5.0, 5.0]
+ambient = [0.2, 0.2, 0.2]
+diffuse = [1.0, 1.0, 1.0]
+specular = [1.0, 1.0, 1.0]
+attenuation = [1.0, 0.0, 0.0]
+
+[[objects]]
+shape = "sphere"
+translate = [0.0, 0.0, 0.0]
+scale = [1.0, 1.0, 1.0]
+rotate_deg = [0.0, 0.0, 0.0]
+tessellation = "auto"
+[objects.material]
+preset = "gold"
+specular = [0.63, 0.56, 0.37]
+shininess = 51.2
+"#;
+    let scene = parse(text, "example.toml").expect("valid");
+    let m = scene.objects[0].material();
+    assert_eq!(
+        m.ambient,
+        glam::Vec3::new(0.24725, 0.1995, 0.0745),
+        "from the gold preset"
+    );
+    assert_eq!(m.specular, glam::Vec3::new(0.63, 0.56, 0.37), "overridden");
+    assert!((m.halfway_exponent - 204.8).abs() < 1e-4, "β = 4α when absent");
+}
+
+#[test]
+fn red_book_presets_use_table_shine_times_128() {
+    let gold = preset_material("gold").expect("known");
+    assert!((gold.shininess - 51.2).abs() < 1e-4);
+    assert_eq!(red_book_names().count(), 24);
+    assert!(red_book_names().all(|n| preset_material(n).is_some()));
+    assert!((preset_material("black_rubber").expect("known").shininess - 10.0).abs() < 1e-4);
+}
+
+#[test]
+fn validation_errors_name_file_line_column_field_and_range() {
+    let e = parse_err("[[objects]]\nshape = \"teapot\"\n\n[[objects]]\n[objects.material]\nshininess = -3.0\n");
+    assert_eq!(e.path.as_deref(), Some("objects[1].material.shininess"));
+    assert_eq!(e.location, Some((6, 13)));
+    assert!(e.message.contains("[0, 10000]"), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("test.toml:6:13: objects[1].material.shininess:"),
+        "{e}"
+    );
+}
+
+#[test]
+fn rejects_each_kind_of_bad_value() {
+    let cases = [
+        ("background = [0.0, nan, 0.0]", "background", "range"),
+        ("global_ambient = [0.0, inf, 0.0]", "global_ambient", "range"),
+        (
+            "[[lights]]\ndirection = [0.0, 0.0, 0.0]",
+            "lights[0].direction",
+            "non-zero",
+        ),
+        (
+            "[[lights]]\nposition = [1.0, 0.0, 0.0]\ndirection = [0.0, 1.0, 0.0]",
+            "lights[0]",
+            "both",
+        ),
+        (
+            "[[lights]]\nposition = [1.0, 0.0, 0.0]\nattenuation = [0.0, 0.0, 0.0]",
+            "lights[0].attenuation",
+            "all 0",
+        ),
+        (
+            "[[lights]]\nposition = [1.0, 0.0, 0.0]\ndiffuse = [-1.0, 0.0, 0.0]",
+            "lights[0].diffuse",
+            "range",
+        ),
+        (
+            "[camera]\neye = [1.0, 2.0, 3.0]\ntarget = [1.0, 2.0, 3.0]",
+            "camera.target",
+            "differ",
+        ),
+        ("[camera]\nup = [0.0, 0.0, -2.0]", "camera.up", "parallel"),
+        ("[camera]\nfov_y_deg = 180.0", "camera.fov_y_deg", "(0, 180)"),
+        (
+            "[[objects]]\ntessellation = 100000",
+            "objects[0].tessellation",
+            "[2, 128]",
+        ),
+        ("[[objects]]\nscale = [1.0, 0.0, 1.0]", "objects[0].scale", "range"),
+        (
+            "[[objects]]\n[objects.material]\npreset = \"unobtainium\"",
+            "objects[0].material.preset",
+            "gold",
+        ),
+        (
+            "[[objects]]\n[objects.material]\ndiffuse = [2.0, 0.0, 0.0]",
+            "objects[0].material.diffuse",
+            "[0, 1]",
+        ),
+    ];
+    for (text, path, needle) in cases {
+        let e = parse_err(text);
+        assert_eq!(e.path.as_deref(), Some(path), "{text}: {e}");
+        assert!(e.message.contains(needle), "{text}: {e}");
+        assert!(e.location.is_some(), "{text}: {e}");
+    }
+}
+
+#[test]
+fn light_without_position_or_direction_is_rejected() {
+    let e = parse_err("[[lights]]\nposition = [1.0, 2.0, 3.0]\n[[lights]]\nambient = [0.1, 0.1, 0.1]\n");
+    assert_eq!(e.path.as_deref(), Some("lights[1]"));
+    assert!(e.message.contains("neither"), "{e}");
+}
+
+#[test]
+fn syntax_and_type_errors_carry_location_and_path() {
+    let e = parse_err("[[objects]]\nshape = \"cube\"\n");
+    assert_eq!(e.location, Some((2, 9)));
+    assert_eq!(e.path.as_deref(), Some("objects[0].shape"));
+    assert!(e.message.contains("sphere"), "{e}");
+
+    let e = parse_err("model = \"phong\"\nshinyness = 3\n");
+    assert_eq!(e.location.map(|l| l.0), Some(2));
+    assert!(e.message.contains("unknown field"), "{e}");
+
+    let e = parse_err("[camera\n");
+    assert_eq!(e.location.map(|l| l.0), Some(1));
+
+    let e = parse_err("[[objects]]\ntessellation = \"fine\"\n");
+    assert_eq!(e.path.as_deref(), Some("objects[0].tessellation"));
+}
+
+#[test]
+fn save_writes_through_a_temporary_file() {
+    let dir = std::env::temp_dir().join(format!("scene-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("s.toml");
+    let scene = Scene {
+        model: crate::shading::Model::Phong,
+        ..Scene::default()
+    };
+    save(&scene, &path).expect("written");
+    assert_eq!(load(&path).expect("valid"), scene);
+    assert_eq!(
+        std::fs::read_dir(&dir).expect("listable").count(),
+        1,
+        "no temporary file left"
+    );
+    let missing = save(&scene, &dir.join("no-such-dir").join("s.toml"));
+    assert!(missing.is_err());
+    std::fs::remove_dir_all(&dir).ok();
+}
