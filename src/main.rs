@@ -11,6 +11,12 @@ use shading_explorer::cli;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// Scene file to open in the app.
+    #[arg(long)]
+    scene: Option<std::path::PathBuf>,
+    /// Write a screenshot of the app's viewport to this PNG after the first frames, then exit.
+    #[arg(long)]
+    screenshot: Option<std::path::PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -19,6 +25,8 @@ enum Command {
     Eval(cli::EvalArgs),
     /// Render a scene to a PNG file.
     Render(cli::RenderArgs),
+    /// Time offscreen frames of a scene.
+    Bench(cli::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -26,13 +34,16 @@ fn main() -> ExitCode {
     let result = match &args.command {
         Some(Command::Eval(a)) => cli::eval(a),
         Some(Command::Render(a)) => cli::render(a),
+        Some(Command::Bench(a)) => cli::bench(a),
         None => Err(anyhow::anyhow!(
             "no command given; try `shading-explorer render -o out.png` or `--help`"
         )),
     };
     match result {
         Ok(text) => {
-            println!("{text}");
+            if !text.is_empty() {
+                println!("{text}");
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -1,10 +1,12 @@
 //! Command-line commands. `main.rs` parses the arguments and calls one of these.
 
+mod bench;
 mod eval;
 mod render;
 
+pub use bench::{BenchArgs, bench};
 pub use eval::{EvalArgs, eval};
-pub use render::{Backend, RenderArgs, render};
+pub use render::{Backend, RenderArgs, render, write_png};
 
 use std::path::Path;
 

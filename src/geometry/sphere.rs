@@ -7,7 +7,7 @@ use glam::{Vec2, Vec3};
 use super::{Mesh, SurfaceDerivatives, parametric_normal};
 
 /// How the sphere's vertex normals are found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SphereNormals {
     /// Gradient of the implicit form f(p) = p·p − 1: n = p (lecture, "Normal to Sphere"). Exact.

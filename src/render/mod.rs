@@ -4,6 +4,7 @@
 //! + material); a renderer turns those into pixels. Renderers never change the scene.
 
 pub mod cpu;
+pub mod gpu;
 
 use glam::{Mat4, Vec3, Vec4};
 

@@ -1,0 +1,135 @@
+// The lighting model of the lecture, the WGSL twin of src/shading/mod.rs: same names, same
+// argument order, same stability contract. Keep in sync with the Rust mirror; the GPU-vs-CPU
+// tests in tests/gpu.rs hold the two to the same numbers.
+//
+// I = e + k_a·A + Σ_lights [ k_a I_a + f(d) (k_d I_d max(l·n,0) + k_s I_s S) ]
+// S = max(v·r,0)^α (Phong) or max(n·h,0)^β (Blinn); OpenGL convention: f(d) also on k_a I_a.
+// Guards use select/if, never multiplication by 0 (NaN · 0 = NaN).
+
+// Keep in sync with GpuLight in src/render/gpu/layout.rs.
+struct Light {
+    // xyz: position (w = 1, point light) or direction toward the light (w = 0).
+    place: vec4<f32>,
+    ambient: vec4<f32>,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+    // a, b, c of f(d) = 1/(a + b d + c d²).
+    attenuation: vec4<f32>,
+}
+
+// Keep in sync with GpuMaterial in src/render/gpu/layout.rs.
+struct Material {
+    ambient: vec4<f32>,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+    emission: vec4<f32>,
+    // x: α (Phong), y: β (Blinn).
+    exponents: vec4<f32>,
+}
+
+// Keep in sync with GpuFrame in src/render/gpu/layout.rs.
+struct Frame {
+    clip_from_world: mat4x4<f32>,
+    // xyz: eye position (local viewer) or direction toward the camera (infinite viewer).
+    viewer: vec4<f32>,
+    global_ambient: vec4<f32>,
+    // x: model (0 Phong, 1 Blinn), y: convention (0 lecture, 1 OpenGL), z: light count,
+    // w: viewer (0 infinite, 1 local).
+    flags: vec4<u32>,
+}
+
+const MAX_ATTENUATION: f32 = 1.0e6;
+
+// Unit vector along v in xyz and w = 1, or w = 0 when v is zero or not finite. Scales by the
+// largest component first so huge and tiny vectors normalize too.
+fn safe_normalize(v: vec3<f32>) -> vec4<f32> {
+    let largest = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    if !(largest > 0.0 && largest <= 3.4e38) {
+        return vec4<f32>(0.0);
+    }
+    let scaled = v / largest;
+    return vec4<f32>(scaled / length(scaled), 1.0);
+}
+
+// Length of v without overflow for large finite components.
+fn safe_length(v: vec3<f32>) -> f32 {
+    let largest = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    if !(largest > 0.0 && largest <= 3.4e38) {
+        return largest;
+    }
+    return largest * length(v / largest);
+}
+
+// r = 2(l·n)n − l (lecture, "Computing Reflection Direction").
+fn reflect_lecture(l: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return 2.0 * dot(l, n) * n - l;
+}
+
+// h = (l + v)/|l + v| (lecture, "The Halfway Vector"); w = 0 when l = −v.
+fn halfway(l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
+    return safe_normalize(l + v);
+}
+
+// f(d) = 1/(a + b d + c d²) (lecture, "Distance Terms"), capped at MAX_ATTENUATION.
+fn attenuation(coefficients: vec3<f32>, d: f32) -> f32 {
+    let denominator = coefficients.x + coefficients.y * d + coefficients.z * d * d;
+    if denominator != denominator {
+        return 0.0;
+    }
+    return 1.0 / max(denominator, 1.0 / MAX_ATTENUATION);
+}
+
+// cosine^exponent for a cosine clamped to [0, 1], with 0^0 = 1 (GL spec §2.1).
+fn specular_power(cosine: f32, exponent: f32) -> f32 {
+    if exponent == 0.0 {
+        return 1.0;
+    }
+    let base = clamp(cosine, 0.0, 1.0);
+    if base == 0.0 {
+        return 0.0;
+    }
+    return pow(base, exponent);
+}
+
+// One light's ambient + diffuse + specular at point p with normal `normal` (any length).
+fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
+    var l = vec4<f32>(0.0);
+    var f = 1.0;
+    if light.place.w == 0.0 {
+        l = safe_normalize(light.place.xyz);
+    } else {
+        let to_light = light.place.xyz - p;
+        l = safe_normalize(to_light);
+        f = attenuation(light.attenuation.xyz, safe_length(to_light));
+    }
+    var v = safe_normalize(frame.viewer.xyz);
+    if frame.flags.w == 1u {
+        v = safe_normalize(frame.viewer.xyz - p);
+    }
+    let n = safe_normalize(normal);
+    var ambient = material.ambient.xyz * light.ambient.xyz;
+    if frame.flags.y == 1u {
+        ambient = ambient * f;
+    }
+    if l.w == 0.0 || v.w == 0.0 || n.w == 0.0 {
+        return ambient;
+    }
+    let n_dot_l = dot(l.xyz, n.xyz);
+    if n_dot_l <= 0.0 {
+        return ambient;
+    }
+    var s = 0.0;
+    if frame.flags.x == 0u {
+        s = specular_power(dot(v.xyz, reflect_lecture(l.xyz, n.xyz)), material.exponents.x);
+    } else {
+        let h = halfway(l.xyz, v.xyz);
+        var n_dot_h = 0.0;
+        if h.w != 0.0 {
+            n_dot_h = dot(n.xyz, h.xyz);
+        }
+        s = specular_power(n_dot_h, material.exponents.y);
+    }
+    let diffuse = material.diffuse.xyz * light.diffuse.xyz * n_dot_l;
+    let specular = material.specular.xyz * light.specular.xyz * s;
+    return ambient + f * diffuse + f * specular;
+}

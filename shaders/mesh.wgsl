@@ -1,0 +1,72 @@
+// The mesh pipeline: lighting per vertex (Gouraud) or per fragment (interpolated normals,
+// renormalized). Prefixed with lighting.wgsl when the module is built.
+
+// Keep in sync with GpuObject in src/render/gpu/layout.rs.
+struct Object {
+    world_from_object: mat4x4<f32>,
+    // The inverse transpose of world_from_object's upper 3×3, in the upper 3×3.
+    normal_matrix: mat4x4<f32>,
+    material: Material,
+}
+
+@group(0) @binding(0) var<uniform> u_frame: Frame;
+@group(0) @binding(1) var<storage, read> s_lights: array<Light>;
+@group(0) @binding(2) var<storage, read> s_objects: array<Object>;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+}
+
+struct FragmentIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_position: vec3<f32>,
+    @location(1) world_normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+    @location(3) @interpolate(flat) object: u32,
+}
+
+// The unclamped colour: emission + k_a·A + Σ lights, over the lights that exist.
+fn shade(material: Material, p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    var sum = material.emission.xyz + material.ambient.xyz * u_frame.global_ambient.xyz;
+    for (var i = 0u; i < u_frame.flags.z; i = i + 1u) {
+        sum = sum + light_total(s_lights[i], u_frame, material, p, n);
+    }
+    return sum;
+}
+
+fn to_world(vertex: VertexIn, object_index: u32) -> FragmentIn {
+    let object = s_objects[object_index];
+    let world = object.world_from_object * vec4<f32>(vertex.position, 1.0);
+    var out: FragmentIn;
+    out.clip = u_frame.clip_from_world * world;
+    out.world_position = world.xyz;
+    let n = safe_normalize((object.normal_matrix * vec4<f32>(vertex.normal, 0.0)).xyz);
+    out.world_normal = select(vertex.normal, n.xyz, n.w != 0.0);
+    out.color = vec3<f32>(0.0);
+    out.object = object_index;
+    return out;
+}
+
+@vertex
+fn vs_fragment_lit(vertex: VertexIn, @builtin(instance_index) object: u32) -> FragmentIn {
+    return to_world(vertex, object);
+}
+
+@vertex
+fn vs_vertex_lit(vertex: VertexIn, @builtin(instance_index) object: u32) -> FragmentIn {
+    var out = to_world(vertex, object);
+    out.color = clamp(shade(s_objects[object].material, out.world_position, out.world_normal), vec3<f32>(0.0), vec3<f32>(1.0));
+    return out;
+}
+
+@fragment
+fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
+    let c = shade(s_objects[in.object].material, in.world_position, in.world_normal);
+    return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+}
+
+@fragment
+fn fs_vertex_lit(in: FragmentIn) -> @location(0) vec4<f32> {
+    return vec4<f32>(in.color, 1.0);
+}

@@ -1,0 +1,216 @@
+//! The explorer app: a side panel that edits every parameter of the scene, and a viewport drawn
+//! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
+
+mod panel;
+mod viewport;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use crate::scene::{self, Scene};
+pub use viewport::Viewport;
+
+/// Key under which the scene is persisted (as scene-file TOML).
+const STORAGE_KEY: &str = "scene";
+
+/// How the app was started.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Scene file to open.
+    pub scene: Option<PathBuf>,
+    /// Write a screenshot of the viewport here after the first frames, then exit.
+    pub screenshot: Option<PathBuf>,
+    /// Ignore and do not write the persisted state (tests, screenshots).
+    pub ephemeral: bool,
+}
+
+/// Built-in layouts the objects section offers.
+pub const LAYOUTS: [(&str, &str); 4] = [
+    ("Sphere", include_str!("../../scenes/sphere.toml")),
+    ("Teapot", include_str!("../../scenes/teapot.toml")),
+    ("Both", ""),
+    ("Red Book plate", include_str!("../../scenes/redbook-teapots.toml")),
+];
+
+/// The app: the scene being edited and what draws it.
+pub struct ExplorerApp {
+    /// The scene the panel edits.
+    pub scene: Scene,
+    /// The scene as last drawn; replaced (not cloned per frame) when `scene` changes.
+    drawn: Arc<Scene>,
+    /// The camera to go back to on "reset view".
+    pub home_camera: scene::Camera,
+    /// Index of the object the material and transform editors show.
+    pub selected_object: usize,
+    /// Index of the light whose editor is open.
+    pub selected_light: usize,
+    /// Path in the save/load box.
+    pub file_path: String,
+    /// Path in the screenshot box.
+    pub screenshot_path: String,
+    /// The last message for the user (load errors, saved files).
+    pub status: String,
+    /// The GPU viewport, `None` without a wgpu render state.
+    pub viewport: Option<Viewport>,
+    options: Options,
+    frames: u64,
+}
+
+impl ExplorerApp {
+    /// Builds the app from eframe's creation context.
+    #[must_use]
+    pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Self {
+        let mut status = String::new();
+        let restored = (!options.ephemeral)
+            .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
+            .flatten();
+        let scene = match (&options.scene, restored) {
+            (Some(path), _) => scene::load(path).unwrap_or_else(|e| {
+                status = format!("{e}; showing the default scene");
+                Scene::default()
+            }),
+            (None, Some(text)) => scene::parse(&text, "<saved state>").unwrap_or_else(|e| {
+                status = format!("the saved state could not be read ({e}); showing the default scene");
+                Scene::default()
+            }),
+            (None, None) => Scene::default(),
+        };
+        let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
+        if viewport.is_none() {
+            status = "no wgpu render state: the viewport cannot draw (is a GPU driver installed?)".to_owned();
+        }
+        let file_path = options
+            .scene
+            .as_ref()
+            .map_or_else(|| "scene.toml".to_owned(), |p| p.display().to_string());
+        Self {
+            home_camera: scene.camera,
+            drawn: Arc::new(scene.clone()),
+            scene,
+            selected_object: 0,
+            selected_light: 0,
+            file_path,
+            screenshot_path: "screenshot.png".to_owned(),
+            status,
+            viewport,
+            options,
+            frames: 0,
+        }
+    }
+
+    /// Replaces the scene (after loading a file or a layout) and its home camera.
+    pub fn set_scene(&mut self, scene: Scene) {
+        self.home_camera = scene.camera;
+        self.scene = scene;
+        self.selected_object = 0;
+        self.selected_light = 0;
+    }
+
+    /// Loads the scene in the file box; a bad file leaves the current scene and shows why.
+    pub fn load_file(&mut self) {
+        match scene::load(std::path::Path::new(&self.file_path)) {
+            Ok(scene) => {
+                self.set_scene(scene);
+                self.status = format!("loaded {}", self.file_path);
+            }
+            Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    /// Saves the scene to the file box's path.
+    pub fn save_file(&mut self) {
+        self.status = match scene::save(&self.scene, std::path::Path::new(&self.file_path)) {
+            Ok(()) => format!("saved {}", self.file_path),
+            Err(e) => format!("cannot save {}: {e}", self.file_path),
+        };
+    }
+
+    /// Writes the viewport, re-rendered offscreen at its size, to `path`.
+    pub fn screenshot(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
+        let viewport = self
+            .viewport
+            .as_mut()
+            .ok_or_else(|| anyhow::anyhow!("no GPU viewport to capture"))?;
+        let image = viewport.capture(&self.scene)?;
+        crate::cli::write_png(&image, path)
+    }
+
+    /// The scene as the renderer last received it.
+    #[must_use]
+    pub fn drawn_scene(&self) -> &Scene {
+        &self.drawn
+    }
+}
+
+impl eframe::App for ExplorerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.frames += 1;
+        egui::Panel::left("parameters")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| panel::parameters_ui(self, ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            if *self.drawn != self.scene {
+                self.drawn = Arc::new(self.scene.clone());
+            }
+            match self.viewport.as_mut() {
+                Some(viewport) => viewport.ui(ui, &mut self.scene, &self.drawn, &self.home_camera),
+                None => {
+                    ui.centered_and_justified(|ui| ui.label(&self.status));
+                }
+            }
+        });
+        if let Some(path) = self.options.screenshot.clone()
+            && self.frames == 4
+        {
+            match self.screenshot(&path) {
+                Ok(()) => println!("wrote {}", path.display()),
+                Err(e) => eprintln!("error: {e:#}"),
+            }
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        } else if self.options.screenshot.is_some() {
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if !self.options.ephemeral {
+            storage.set_string(STORAGE_KEY, self.scene.to_toml());
+        }
+    }
+}
+
+/// Whether a window can be opened at all.
+fn display_available() -> bool {
+    ["DISPLAY", "WAYLAND_DISPLAY"]
+        .iter()
+        .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
+}
+
+/// Opens the window; returns an error (for one line on stderr) when there is no display.
+pub fn run(options: Options) -> anyhow::Result<()> {
+    if !display_available() {
+        anyhow::bail!(
+            "no display (DISPLAY is not set); render images without a window with `shading-explorer render SCENE -o OUT.png`"
+        );
+    }
+    let ephemeral = options.ephemeral || options.screenshot.is_some();
+    let options = Options { ephemeral, ..options };
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 800.0])
+            .with_title("shading-explorer"),
+        persist_window: !ephemeral,
+        ..eframe::NativeOptions::default()
+    };
+    eframe::run_native(
+        "shading-explorer",
+        native,
+        Box::new(move |cc| Ok(Box::new(ExplorerApp::new(cc, options)))),
+    )
+    .map_err(|e| {
+        anyhow::anyhow!("cannot open the window: {e}; `shading-explorer render SCENE -o OUT.png` works without one")
+    })
+}

@@ -1,0 +1,380 @@
+//! The side panel: every parameter of the lecture's model, each shown with its symbol.
+
+use glam::Vec3;
+
+use super::{ExplorerApp, LAYOUTS};
+use crate::geometry::SphereNormals;
+use crate::scene::{
+    self, LightSpec, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION, MaterialSpec, ObjectSpec, Scene,
+    ShadingFrequency, Shape, Tessellation, ViewerMode,
+};
+use crate::shading::{Convention, Model, attenuation};
+
+/// The whole panel.
+pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+    file_ui(app, ui);
+    if !app.status.is_empty() {
+        ui.colored_label(ui.visuals().warn_fg_color, &app.status);
+    }
+    ui.separator();
+    model_ui(&mut app.scene, ui);
+    ui.separator();
+    lights_ui(app, ui);
+    ui.separator();
+    objects_ui(app, ui);
+}
+
+fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.label("Scene file");
+        ui.text_edit_singleline(&mut app.file_path);
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Load").clicked() {
+            app.load_file();
+        }
+        if ui.button("Save").clicked() {
+            app.save_file();
+        }
+        if ui.button("Screenshot").clicked() {
+            let path = std::path::PathBuf::from(&app.screenshot_path);
+            app.status = match app.screenshot(&path) {
+                Ok(()) => format!("wrote {}", path.display()),
+                Err(e) => format!("{e:#}"),
+            };
+        }
+        ui.text_edit_singleline(&mut app.screenshot_path);
+    });
+}
+
+fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
+    ui.horizontal(|ui| {
+        let mut rgb = value.to_array();
+        ui.color_edit_button_rgb(&mut rgb);
+        for c in &mut rgb {
+            ui.add(egui::DragValue::new(c).speed(0.005).range(0.0..=1.0).max_decimals(3));
+        }
+        *value = Vec3::from(rgb);
+        ui.label(label);
+    });
+}
+
+/// An intensity as a colour and a scalar: I = colour × scale (the scale is the largest channel).
+fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
+    ui.horizontal(|ui| {
+        let mut scale = value.max_element();
+        let mut color = if scale > 0.0 {
+            (*value / scale).to_array()
+        } else {
+            [1.0; 3]
+        };
+        let picked = ui.color_edit_button_rgb(&mut color).changed();
+        let scaled = ui
+            .add(egui::Slider::new(&mut scale, 0.0..=10.0).max_decimals(3))
+            .changed();
+        if picked || scaled {
+            *value = Vec3::from(color) * scale;
+        }
+        ui.label(label);
+    });
+}
+
+fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64) {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        for c in [&mut value.x, &mut value.y, &mut value.z] {
+            ui.add(egui::DragValue::new(c).speed(speed).max_decimals(3));
+        }
+    });
+}
+
+fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.label("Model");
+        ui.radio_value(&mut scene.model, Model::Phong, "Phong (v·r)^α");
+        ui.radio_value(&mut scene.model, Model::Blinn, "Blinn (n·h)^β");
+    });
+    ui.horizontal(|ui| {
+        ui.label("Shading");
+        ui.radio_value(&mut scene.shading, ShadingFrequency::Vertex, "per vertex (Gouraud)");
+        ui.radio_value(&mut scene.shading, ShadingFrequency::Fragment, "per fragment");
+    });
+    ui.horizontal(|ui| {
+        ui.label("Convention");
+        ui.radio_value(&mut scene.convention, Convention::Lecture, "lecture");
+        ui.radio_value(&mut scene.convention, Convention::OpenGl, "OpenGL (f(d) on k_a I_a)");
+    });
+    ui.horizontal(|ui| {
+        ui.label("Viewer");
+        ui.radio_value(&mut scene.viewer, ViewerMode::Local, "local");
+        ui.radio_value(&mut scene.viewer, ViewerMode::Infinite, "infinite");
+    });
+    intensity_ui(ui, "A (global ambient)", &mut scene.global_ambient);
+    rgb_ui(ui, "background", &mut scene.background);
+}
+
+fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+    let scene = &mut app.scene;
+    ui.horizontal(|ui| {
+        ui.strong(format!("Lights ({})", scene.lights.len()));
+        if ui
+            .add_enabled(scene.lights.len() < MAX_LIGHTS, egui::Button::new("Add"))
+            .clicked()
+        {
+            scene.lights.push(LightSpec::point(Vec3::new(-4.0, 3.0, 4.0)));
+            app.selected_light = scene.lights.len() - 1;
+        }
+        if ui
+            .add_enabled(!scene.lights.is_empty(), egui::Button::new("Remove"))
+            .clicked()
+        {
+            scene.lights.remove(app.selected_light.min(scene.lights.len() - 1));
+            app.selected_light = app.selected_light.saturating_sub(1);
+        }
+    });
+    if scene.lights.is_empty() {
+        return;
+    }
+    app.selected_light = app.selected_light.min(scene.lights.len() - 1);
+    ui.horizontal_wrapped(|ui| {
+        for i in 0..scene.lights.len() {
+            ui.selectable_value(&mut app.selected_light, i, format!("light {i}"));
+        }
+    });
+    let distances = object_distances(scene);
+    let light = &mut scene.lights[app.selected_light];
+    let mut directional = light.direction.is_some();
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut directional, false, "point");
+        ui.radio_value(&mut directional, true, "directional");
+    });
+    match (directional, light.position, light.direction) {
+        (true, Some(p), None) => (light.position, light.direction) = (None, Some(p)),
+        (false, None, Some(d)) => (light.position, light.direction) = (Some(d), None),
+        _ => {}
+    }
+    if let Some(p) = light.position.as_mut() {
+        vec3_ui(ui, "position", p, 0.05);
+    }
+    if let Some(d) = light.direction.as_mut() {
+        vec3_ui(ui, "direction (toward the light)", d, 0.02);
+        if *d == Vec3::ZERO {
+            *d = Vec3::Z;
+        }
+    }
+    intensity_ui(ui, "I_a", &mut light.ambient);
+    intensity_ui(ui, "I_d", &mut light.diffuse);
+    intensity_ui(ui, "I_s", &mut light.specular);
+    if light.position.is_some() {
+        attenuation_ui(ui, &mut light.attenuation, distances);
+    }
+}
+
+/// Nearest and farthest object centre from the lights, for the f(d) plot's range.
+fn object_distances(scene: &Scene) -> (f32, f32) {
+    let mut range = (f32::INFINITY, 0.0f32);
+    for light in &scene.lights {
+        let Some(p) = light.position else { continue };
+        for object in &scene.objects {
+            let d = (object.translate - p).length();
+            range = (range.0.min(d), range.1.max(d));
+        }
+    }
+    if range.0.is_finite() { range } else { (0.0, 10.0) }
+}
+
+fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
+    ui.horizontal(|ui| {
+        ui.label("f(d) = 1/(a + b d + c d²)");
+        ui.add(
+            egui::DragValue::new(&mut abc.x)
+                .prefix("a ")
+                .speed(0.01)
+                .range(0.0..=10.0),
+        );
+        ui.add(
+            egui::DragValue::new(&mut abc.y)
+                .prefix("b ")
+                .speed(0.005)
+                .range(0.0..=10.0),
+        );
+        ui.add(
+            egui::DragValue::new(&mut abc.z)
+                .prefix("c ")
+                .speed(0.002)
+                .range(0.0..=10.0),
+        );
+    });
+    if *abc == Vec3::ZERO {
+        abc.x = 1e-3;
+    }
+    let d_max = (far * 1.5).max(1.0);
+    let points: egui_plot::PlotPoints<'_> = (0..=64)
+        .map(|i| {
+            let d = d_max * i as f32 / 64.0;
+            [f64::from(d), f64::from(attenuation(*abc, d).min(2.0))]
+        })
+        .collect();
+    egui_plot::Plot::new("attenuation")
+        .height(90.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .x_axis_label("d")
+        .show(ui, |plot| {
+            plot.line(egui_plot::Line::new("f(d)", points));
+            plot.vline(egui_plot::VLine::new("nearest object", f64::from(near)));
+            plot.vline(egui_plot::VLine::new("farthest object", f64::from(far)));
+        });
+}
+
+fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        ui.strong("Objects");
+        for (name, text) in LAYOUTS {
+            if ui.button(name).clicked() {
+                let layout = if text.is_empty() {
+                    Ok(Scene::default())
+                } else {
+                    scene::parse(text, name)
+                };
+                match layout {
+                    Ok(layout) => app.set_scene(layout),
+                    Err(e) => app.status = e.to_string(),
+                }
+            }
+        }
+    });
+    let scene = &mut app.scene;
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(scene.objects.len() < MAX_OBJECTS, egui::Button::new("Add sphere"))
+            .clicked()
+        {
+            scene.objects.push(ObjectSpec::default());
+            app.selected_object = scene.objects.len() - 1;
+        }
+        if ui
+            .add_enabled(!scene.objects.is_empty(), egui::Button::new("Remove"))
+            .clicked()
+        {
+            scene.objects.remove(app.selected_object.min(scene.objects.len() - 1));
+            app.selected_object = app.selected_object.saturating_sub(1);
+        }
+    });
+    if scene.objects.is_empty() {
+        return;
+    }
+    app.selected_object = app.selected_object.min(scene.objects.len() - 1);
+    egui::ComboBox::from_label("object")
+        .selected_text(object_name(&scene.objects[app.selected_object], app.selected_object))
+        .show_ui(ui, |ui| {
+            for (i, o) in scene.objects.iter().enumerate() {
+                ui.selectable_value(&mut app.selected_object, i, object_name(o, i));
+            }
+        });
+    let object = &mut scene.objects[app.selected_object];
+    ui.horizontal(|ui| {
+        ui.radio_value(&mut object.shape, Shape::Sphere, "sphere");
+        ui.radio_value(&mut object.shape, Shape::Teapot, "teapot");
+    });
+    tessellation_ui(ui, object);
+    if object.shape == Shape::Sphere {
+        egui::ComboBox::from_label("normals")
+            .selected_text(format!("{:?}", object.normals))
+            .show_ui(ui, |ui| {
+                for (n, label) in [
+                    (SphereNormals::Gradient, "gradient n = p"),
+                    (SphereNormals::Parametric, "parametric ∂p/∂u × ∂p/∂v"),
+                    (SphereNormals::Averaged, "averaged faces"),
+                    (SphereNormals::Face, "face (flat)"),
+                ] {
+                    ui.selectable_value(&mut object.normals, n, label);
+                }
+            });
+    } else {
+        object.normals = SphereNormals::Gradient;
+    }
+    vec3_ui(ui, "translate", &mut object.translate, 0.02);
+    vec3_ui(ui, "scale", &mut object.scale, 0.01);
+    object.scale = object.scale.clamp(Vec3::splat(1e-3), Vec3::splat(1e3));
+    vec3_ui(ui, "rotate °", &mut object.rotate_deg, 0.5);
+    material_ui(ui, &mut object.material);
+}
+
+fn object_name(object: &ObjectSpec, index: usize) -> String {
+    let preset = object.material.preset.as_deref().unwrap_or(scene::DEFAULT_PRESET);
+    format!("{index}: {:?}, {preset}", object.shape)
+}
+
+fn tessellation_ui(ui: &mut egui::Ui, object: &mut ObjectSpec) {
+    ui.horizontal(|ui| {
+        let mut auto = object.tessellation == Tessellation::Auto;
+        ui.checkbox(&mut auto, "auto tessellation");
+        let mut level = match object.tessellation {
+            Tessellation::Level(l) => l,
+            Tessellation::Auto => 16,
+        };
+        let slider = ui.add_enabled(
+            !auto,
+            egui::Slider::new(&mut level, MIN_TESSELLATION..=MAX_TESSELLATION).logarithmic(true),
+        );
+        object.tessellation = if auto && !slider.changed() {
+            Tessellation::Auto
+        } else {
+            Tessellation::Level(level)
+        };
+    });
+}
+
+fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
+    let mut material = spec
+        .resolve()
+        .unwrap_or_else(|| scene::preset_material(scene::DEFAULT_PRESET).expect("the default preset exists"));
+    let current = spec.preset.clone().unwrap_or_else(|| scene::DEFAULT_PRESET.to_owned());
+    let mut chosen = current.clone();
+    egui::ComboBox::from_label("preset")
+        .selected_text(&current)
+        .show_ui(ui, |ui| {
+            for name in scene::preset_names() {
+                ui.selectable_value(&mut chosen, name.to_owned(), name);
+            }
+        });
+    if chosen != current {
+        *spec = MaterialSpec::from_preset(&chosen);
+        return;
+    }
+    let before = material;
+    rgb_ui(ui, "k_a", &mut material.ambient);
+    rgb_ui(ui, "k_d", &mut material.diffuse);
+    rgb_ui(ui, "k_s", &mut material.specular);
+    rgb_ui(ui, "emission", &mut material.emission);
+    ui.add(
+        egui::Slider::new(&mut material.shininess, 0.0..=10_000.0)
+            .logarithmic(true)
+            .smallest_positive(0.1)
+            .text("α"),
+    );
+    let mut linked = spec.halfway_exponent.is_none();
+    ui.horizontal(|ui| {
+        ui.add_enabled(
+            !linked,
+            egui::Slider::new(&mut material.halfway_exponent, 0.0..=40_000.0)
+                .logarithmic(true)
+                .smallest_positive(0.1)
+                .text("β"),
+        );
+        ui.checkbox(&mut linked, "match α (β = 4α)");
+    });
+    if material != before || linked != spec.halfway_exponent.is_none() {
+        *spec = MaterialSpec {
+            preset: spec.preset.clone(),
+            ambient: Some(material.ambient),
+            diffuse: Some(material.diffuse),
+            specular: Some(material.specular),
+            emission: Some(material.emission),
+            shininess: Some(material.shininess),
+            halfway_exponent: (!linked).then_some(material.halfway_exponent),
+        };
+    }
+}

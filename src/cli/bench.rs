@@ -1,0 +1,70 @@
+//! `bench`: offscreen frames timed one by one (each waited on), summarized on one line.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use super::{Backend, parse_size, scene_or_default};
+use crate::render::cpu::{SphereMode, render as cpu_render};
+use crate::render::gpu::{Offscreen, Timing};
+
+/// Arguments of `bench`.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Scene file (default: the built-in scene).
+    pub scene: Option<PathBuf>,
+    /// Frame size, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "1280x720")]
+    pub size: (u32, u32),
+    /// Frames to time (after 5 warm-up frames).
+    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub frames: u32,
+    /// Renderer.
+    #[arg(long, value_enum, default_value = "gpu")]
+    pub backend: Backend,
+}
+
+const WARM_UP_FRAMES: u32 = 5;
+
+/// Runs the benchmark and returns its one-line report.
+pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
+    let scene = scene_or_default(args.scene.as_deref())?;
+    let (width, height) = args.size;
+    let mut samples = Vec::with_capacity(args.frames as usize);
+    let (triangles, device) = match args.backend {
+        Backend::Gpu => {
+            let mut gpu = Offscreen::new()?;
+            for frame in 0..WARM_UP_FRAMES + args.frames {
+                let start = Instant::now();
+                gpu.draw(&scene, width, height);
+                if frame >= WARM_UP_FRAMES {
+                    samples.push(start.elapsed().as_secs_f64() * 1e3);
+                }
+            }
+            (gpu.renderer().triangle_count(), gpu.context.describe())
+        }
+        Backend::Cpu => {
+            for _ in 0..args.frames {
+                let start = Instant::now();
+                std::hint::black_box(cpu_render(&scene, width, height, SphereMode::Tessellated));
+                samples.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+            let view = crate::render::View::new(&scene, width, height);
+            (
+                crate::render::draw_objects(&scene, &view)
+                    .iter()
+                    .map(|o| o.mesh.triangle_count())
+                    .sum(),
+                "cpu".to_owned(),
+            )
+        }
+    };
+    let t = Timing::from_samples(samples);
+    Ok(format!(
+        "frames {} size {width}x{height} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median)",
+        t.frames,
+        t.mean_ms,
+        t.median_ms,
+        t.p95_ms,
+        1e3 / t.median_ms
+    ))
+}

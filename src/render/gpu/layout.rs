@@ -1,0 +1,147 @@
+//! The GPU mirrors of the shader structs (`shaders/lighting.wgsl`, `shaders/mesh.wgsl`).
+//!
+//! Every field is a vec4 or a mat4x4, so the WGSL layout has no hidden padding; the test
+//! `gpu_layout_matches_wgsl` in tests/gpu.rs compares sizes and offsets with naga's reflection.
+//! Keep in sync with the WGSL structs of the same names.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3};
+
+use crate::render::View;
+use crate::scene::{ObjectSpec, Scene, ViewerMode};
+use crate::shading::{Convention, Light, LightKind, Material, Model};
+
+/// WGSL `Light`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuLight {
+    /// xyz: position (w = 1) or direction toward the light (w = 0).
+    pub place: [f32; 4],
+    /// I_a.
+    pub ambient: [f32; 4],
+    /// I_d.
+    pub diffuse: [f32; 4],
+    /// I_s.
+    pub specular: [f32; 4],
+    /// a, b, c.
+    pub attenuation: [f32; 4],
+}
+
+/// WGSL `Material`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuMaterial {
+    /// k_a.
+    pub ambient: [f32; 4],
+    /// k_d.
+    pub diffuse: [f32; 4],
+    /// k_s.
+    pub specular: [f32; 4],
+    /// Emission.
+    pub emission: [f32; 4],
+    /// x: α, y: β.
+    pub exponents: [f32; 4],
+}
+
+/// WGSL `Frame`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuFrame {
+    /// clip_from_world, column-major.
+    pub clip_from_world: [[f32; 4]; 4],
+    /// Eye position (local) or direction toward the camera (infinite).
+    pub viewer: [f32; 4],
+    /// A.
+    pub global_ambient: [f32; 4],
+    /// Model, convention, light count, viewer.
+    pub flags: [u32; 4],
+}
+
+/// WGSL `Object`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuObject {
+    /// world_from_object, column-major.
+    pub world_from_object: [[f32; 4]; 4],
+    /// Inverse transpose of the upper 3×3, in the upper 3×3.
+    pub normal_matrix: [[f32; 4]; 4],
+    /// The object's material.
+    pub material: GpuMaterial,
+}
+
+fn v4(v: Vec3, w: f32) -> [f32; 4] {
+    v.extend(w).to_array()
+}
+
+impl GpuLight {
+    /// The light as the shader reads it.
+    #[must_use]
+    pub fn new(light: &Light) -> Self {
+        let place = match light.kind {
+            LightKind::Point(p) => v4(p, 1.0),
+            LightKind::Directional(d) => v4(d, 0.0),
+        };
+        Self {
+            place,
+            ambient: v4(light.ambient, 0.0),
+            diffuse: v4(light.diffuse, 0.0),
+            specular: v4(light.specular, 0.0),
+            attenuation: v4(light.attenuation, 0.0),
+        }
+    }
+}
+
+impl GpuMaterial {
+    /// The material as the shader reads it.
+    #[must_use]
+    pub fn new(m: &Material) -> Self {
+        Self {
+            ambient: v4(m.ambient, 0.0),
+            diffuse: v4(m.diffuse, 0.0),
+            specular: v4(m.specular, 0.0),
+            emission: v4(m.emission, 0.0),
+            exponents: [m.shininess, m.halfway_exponent, 0.0, 0.0],
+        }
+    }
+}
+
+impl GpuFrame {
+    /// Per-frame values of `scene` seen through `view`, with `light_count` lights.
+    #[must_use]
+    pub fn new(scene: &Scene, clip_from_world: Mat4, light_count: usize) -> Self {
+        let (viewer, local) = match scene.viewer {
+            ViewerMode::Local => (scene.camera.eye, 1),
+            ViewerMode::Infinite => (scene.camera.eye - scene.camera.target, 0),
+        };
+        Self {
+            clip_from_world: clip_from_world.to_cols_array_2d(),
+            viewer: v4(viewer, 0.0),
+            global_ambient: v4(scene.global_ambient, 0.0),
+            flags: [
+                u32::from(scene.model == Model::Blinn),
+                u32::from(scene.convention == Convention::OpenGl),
+                light_count as u32,
+                local,
+            ],
+        }
+    }
+
+    /// The frame for `view`.
+    #[must_use]
+    pub fn for_view(scene: &Scene, view: &View, light_count: usize) -> Self {
+        Self::new(scene, view.clip_from_world, light_count)
+    }
+}
+
+impl GpuObject {
+    /// The object's transform and material as the shader reads them.
+    #[must_use]
+    pub fn new(object: &ObjectSpec) -> Self {
+        let transform = object.transform();
+        Self {
+            world_from_object: transform.world_from_object().to_cols_array_2d(),
+            normal_matrix: Mat4::from_mat3(transform.normal_matrix()).to_cols_array_2d(),
+            material: GpuMaterial::new(&object.material()),
+        }
+    }
+}

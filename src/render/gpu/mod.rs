@@ -1,0 +1,403 @@
+//! The wgpu renderer: the same pixels for the app's viewport, `render --backend gpu` and `bench`.
+//!
+//! [`MeshRenderer`] owns the pipelines and buffers. Each frame, [`MeshRenderer::prepare`] uploads
+//! only what changed (uniforms when a parameter changes, a mesh when a shape or level is new) and
+//! [`MeshRenderer::paint`] records the draws. [`Offscreen`] wraps it with a texture and readback.
+
+pub mod compute;
+pub mod layout;
+mod offscreen;
+
+pub use offscreen::{Offscreen, Timing};
+
+use std::collections::HashMap;
+
+use wgpu::util::DeviceExt as _;
+
+use crate::geometry::SphereNormals;
+use crate::render::{View, object_mesh, tessellation_level};
+use crate::scene::{Scene, ShadingFrequency, Shape};
+use layout::{GpuFrame, GpuLight, GpuObject};
+
+/// The lighting functions, shared by every shader module that lights anything.
+pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/lighting.wgsl");
+/// The mesh pipeline's entry points.
+pub const MESH_WGSL: &str = include_str!("../../../shaders/mesh.wgsl");
+/// The compute shader that evaluates the model on a buffer of points.
+pub const EVAL_WGSL: &str = include_str!("../../../shaders/eval.wgsl");
+/// Depth buffer format of every pass.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// The mesh shader module's source: the lighting functions followed by the pipeline.
+#[must_use]
+pub fn mesh_shader_source() -> String {
+    format!("{LIGHTING_WGSL}\n{MESH_WGSL}")
+}
+
+/// Why no GPU renderer could be made.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter (no driver, or none that wgpu accepts).
+    #[error(
+        "no GPU adapter found ({0}); install Mesa's Vulkan driver (Debian: mesa-vulkan-drivers) or use --backend cpu"
+    )]
+    NoAdapter(String),
+    /// The adapter refused a device.
+    #[error("the GPU adapter gave no device: {0}")]
+    NoDevice(String),
+    /// Reading the rendered image back failed.
+    #[error("reading the image back from the GPU failed: {0}")]
+    Readback(String),
+}
+
+/// A headless device and queue, with the adapter's description.
+pub struct GpuContext {
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// Adapter name and backend, for `bench` and error messages.
+    pub adapter: wgpu::AdapterInfo,
+}
+
+impl GpuContext {
+    /// Opens the default adapter without a window (honours `WGPU_BACKEND`).
+    pub fn new() -> Result<Self, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+            .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor::default()))
+            .map_err(|e| GpuError::NoDevice(e.to_string()))?;
+        Ok(Self {
+            device,
+            queue,
+            adapter: adapter.get_info(),
+        })
+    }
+
+    /// "name (backend, device type)".
+    #[must_use]
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({:?}, {:?})",
+            self.adapter.name, self.adapter.backend, self.adapter.device_type
+        )
+    }
+}
+
+/// Which mesh a draw uses: meshes are shared by every object with the same key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct MeshKey {
+    shape: Shape,
+    level: u32,
+    normals: SphereNormals,
+}
+
+/// A mesh on the GPU.
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    last_used: u64,
+}
+
+/// Frames a mesh stays cached after its last use (zooming back and forth reuses it).
+const MESH_CACHE_FRAMES: u64 = 300;
+
+/// A storage buffer that grows as needed and remembers what it last held.
+struct Storage<T> {
+    buffer: wgpu::Buffer,
+    capacity: usize,
+    contents: Vec<T>,
+}
+
+impl<T: bytemuck::Pod + PartialEq> Storage<T> {
+    fn new(device: &wgpu::Device, label: &str, capacity: usize) -> Self {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: (capacity.max(1) * size_of::<T>()) as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self {
+            buffer,
+            capacity: capacity.max(1),
+            contents: Vec::new(),
+        }
+    }
+
+    /// Uploads `items` if they differ from what the buffer holds; returns whether the buffer was replaced.
+    fn update(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, label: &str, items: &[T]) -> bool {
+        if items == self.contents.as_slice() {
+            return false;
+        }
+        let grown = items.len() > self.capacity;
+        if grown {
+            *self = Self::new(device, label, items.len().next_power_of_two());
+        }
+        if !items.is_empty() {
+            queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(items));
+        }
+        self.contents.clear();
+        self.contents.extend_from_slice(items);
+        grown
+    }
+}
+
+/// Pipelines, buffers and cached meshes for drawing scenes.
+pub struct MeshRenderer {
+    layout: wgpu::BindGroupLayout,
+    fragment_lit: wgpu::RenderPipeline,
+    vertex_lit: wgpu::RenderPipeline,
+    frame: wgpu::Buffer,
+    frame_contents: Option<GpuFrame>,
+    lights: Storage<GpuLight>,
+    objects: Storage<GpuObject>,
+    bind_group: wgpu::BindGroup,
+    meshes: HashMap<MeshKey, GpuMesh>,
+    draws: Vec<(MeshKey, u32)>,
+    scratch_lights: Vec<GpuLight>,
+    scratch_objects: Vec<GpuObject>,
+    frequency: ShadingFrequency,
+    background: wgpu::Color,
+    triangles: usize,
+    frame_number: u64,
+}
+
+impl MeshRenderer {
+    /// Builds the pipelines for a colour target of `format` (and a [`DEPTH_FORMAT`] depth buffer).
+    #[must_use]
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(mesh_shader_source().into()),
+        });
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("mesh bindings"),
+            entries: &[
+                entry(0, wgpu::BufferBindingType::Uniform),
+                entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = |vs: &str, fs: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(vs),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some(vs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: 24,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: None,
+                    ..wgpu::PrimitiveState::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(fs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let fragment_lit = pipeline("vs_fragment_lit", "fs_fragment_lit");
+        let vertex_lit = pipeline("vs_vertex_lit", "fs_vertex_lit");
+        let frame = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: size_of::<GpuFrame>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let lights = Storage::new(device, "lights", 8);
+        let objects = Storage::new(device, "objects", 32);
+        let bind_group = Self::bind(device, &layout, &frame, &lights.buffer, &objects.buffer);
+        Self {
+            layout,
+            fragment_lit,
+            vertex_lit,
+            frame,
+            frame_contents: None,
+            lights,
+            objects,
+            bind_group,
+            meshes: HashMap::new(),
+            draws: Vec::new(),
+            scratch_lights: Vec::new(),
+            scratch_objects: Vec::new(),
+            frequency: ShadingFrequency::Fragment,
+            background: wgpu::Color::BLACK,
+            triangles: 0,
+            frame_number: 0,
+        }
+    }
+
+    fn bind(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        frame: &wgpu::Buffer,
+        lights: &wgpu::Buffer,
+        objects: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("mesh bindings"),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: frame.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lights.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: objects.as_entire_binding(),
+                },
+            ],
+        })
+    }
+
+    /// Triangles drawn by the last prepared frame.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.triangles
+    }
+
+    /// The clear colour of the last prepared frame.
+    #[must_use]
+    pub fn background(&self) -> wgpu::Color {
+        self.background
+    }
+
+    /// The uniforms the shaders receive for the last prepared frame (for tests and the inspector).
+    #[must_use]
+    pub fn uploaded(&self) -> (Option<GpuFrame>, &[GpuLight], &[GpuObject]) {
+        (self.frame_contents, &self.lights.contents, &self.objects.contents)
+    }
+
+    /// Uploads what changed since the last frame and makes sure every needed mesh exists.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene, view: &View) {
+        self.frame_number += 1;
+        self.scratch_lights.clear();
+        self.scratch_lights
+            .extend(scene.lights.iter().map(|l| GpuLight::new(&l.to_light())));
+        self.scratch_objects.clear();
+        self.scratch_objects.extend(scene.objects.iter().map(GpuObject::new));
+        let frame = GpuFrame::for_view(scene, view, scene.lights.len());
+        if self.frame_contents != Some(frame) {
+            queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&frame));
+            self.frame_contents = Some(frame);
+        }
+        let grown_lights = self.lights.update(device, queue, "lights", &self.scratch_lights);
+        let grown_objects = self.objects.update(device, queue, "objects", &self.scratch_objects);
+        if grown_lights || grown_objects {
+            self.bind_group = Self::bind(
+                device,
+                &self.layout,
+                &self.frame,
+                &self.lights.buffer,
+                &self.objects.buffer,
+            );
+        }
+        self.draws.clear();
+        self.triangles = 0;
+        for (index, object) in scene.objects.iter().enumerate() {
+            let level = tessellation_level(scene, index, view);
+            let normals = if object.shape == Shape::Sphere {
+                object.normals
+            } else {
+                SphereNormals::Gradient
+            };
+            let key = MeshKey {
+                shape: object.shape,
+                level,
+                normals,
+            };
+            let frame_number = self.frame_number;
+            let mesh = self
+                .meshes
+                .entry(key)
+                .or_insert_with(|| upload_mesh(device, scene, index, level));
+            mesh.last_used = frame_number;
+            self.triangles += mesh.index_count as usize / 3;
+            self.draws.push((key, index as u32));
+        }
+        let frame_number = self.frame_number;
+        self.meshes
+            .retain(|_, m| frame_number - m.last_used < MESH_CACHE_FRAMES);
+        self.frequency = scene.shading;
+        let [r, g, b] = scene.background.to_array().map(f64::from);
+        self.background = wgpu::Color { r, g, b, a: 1.0 };
+    }
+
+    /// Records the draws of the last prepared frame.
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(match self.frequency {
+            ShadingFrequency::Fragment => &self.fragment_lit,
+            ShadingFrequency::Vertex => &self.vertex_lit,
+        });
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        for (key, object) in &self.draws {
+            let Some(mesh) = self.meshes.get(key) else { continue };
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, *object..object + 1);
+        }
+    }
+}
+
+fn upload_mesh(device: &wgpu::Device, scene: &Scene, index: usize, level: u32) -> GpuMesh {
+    let mesh = object_mesh(scene, index, level);
+    let vertices: Vec<[f32; 6]> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
+        .collect();
+    GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh vertices"),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: mesh.indices.len() as u32,
+        last_used: 0,
+    }
+}

@@ -1,0 +1,237 @@
+//! Rendering into a texture and reading it back: `render --backend gpu`, `bench`, screenshots.
+
+use super::{DEPTH_FORMAT, GpuContext, GpuError, MeshRenderer};
+use crate::render::View;
+use crate::scene::Scene;
+
+/// Colour format of offscreen images: colours as computed, no sRGB curve (like the CPU renderer).
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Textures and the readback buffer for one image size.
+struct Target {
+    width: u32,
+    height: u32,
+    color: wgpu::TextureView,
+    color_texture: wgpu::Texture,
+    depth: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+impl Target {
+    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let texture = |label, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color_texture = texture(
+            "offscreen colour",
+            OFFSCREEN_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let depth_texture = texture("offscreen depth", DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        // Rows of a texture-to-buffer copy must be padded to 256 bytes.
+        let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self {
+            width,
+            height,
+            color: color_texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            color_texture,
+            depth: depth_texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            readback,
+            padded_row,
+        }
+    }
+}
+
+/// Milliseconds per frame over a run of frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Timing {
+    /// Frames measured.
+    pub frames: usize,
+    /// Mean.
+    pub mean_ms: f64,
+    /// Median.
+    pub median_ms: f64,
+    /// 95th percentile.
+    pub p95_ms: f64,
+}
+
+impl Timing {
+    /// Statistics of `samples` (milliseconds).
+    #[must_use]
+    pub fn from_samples(mut samples: Vec<f64>) -> Self {
+        samples.sort_by(f64::total_cmp);
+        let n = samples.len().max(1);
+        let at = |q: f64| {
+            samples
+                .get(((n - 1) as f64 * q).round() as usize)
+                .copied()
+                .unwrap_or(0.0)
+        };
+        Self {
+            frames: samples.len(),
+            mean_ms: samples.iter().sum::<f64>() / n as f64,
+            median_ms: at(0.5),
+            p95_ms: at(0.95),
+        }
+    }
+}
+
+/// A headless GPU renderer with its own device.
+pub struct Offscreen {
+    /// Device, queue and adapter.
+    pub context: GpuContext,
+    renderer: MeshRenderer,
+    target: Option<Target>,
+}
+
+impl Offscreen {
+    /// Opens the default adapter and builds the pipelines.
+    pub fn new() -> Result<Self, GpuError> {
+        Ok(Self::with_context(GpuContext::new()?))
+    }
+
+    /// Builds the pipelines on an existing device (the app shares eframe's).
+    #[must_use]
+    pub fn with_context(context: GpuContext) -> Self {
+        let renderer = MeshRenderer::new(&context.device, OFFSCREEN_FORMAT);
+        Self {
+            context,
+            renderer,
+            target: None,
+        }
+    }
+
+    /// The colour texture of the last frame, and whether it was made anew for that frame.
+    #[must_use]
+    pub fn color_view(&self) -> Option<&wgpu::TextureView> {
+        self.target.as_ref().map(|t| &t.color)
+    }
+
+    /// The renderer (for its triangle count and uploaded uniforms).
+    #[must_use]
+    pub fn renderer(&self) -> &MeshRenderer {
+        &self.renderer
+    }
+
+    /// Draws one frame of `scene` at `width` × `height` and waits for the GPU to finish it;
+    /// returns whether the colour texture was made anew (a new size).
+    pub fn draw(&mut self, scene: &Scene, width: u32, height: u32) -> bool {
+        self.submit(scene, width, height, false)
+    }
+
+    /// Draws one frame and reads it back as an image.
+    pub fn render(&mut self, scene: &Scene, width: u32, height: u32) -> Result<image::RgbaImage, GpuError> {
+        self.submit(scene, width, height, true);
+        let target = self.target.as_ref().expect("submit made the target");
+        let slice = target.readback.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            sender.send(result).ok();
+        });
+        self.context
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        receiver
+            .recv()
+            .map_err(|e| GpuError::Readback(e.to_string()))?
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let mut pixels = Vec::with_capacity((4 * width * height) as usize);
+        {
+            let mapped = slice
+                .get_mapped_range()
+                .map_err(|e| GpuError::Readback(e.to_string()))?;
+            for row in mapped.chunks_exact(target.padded_row as usize) {
+                pixels.extend_from_slice(&row[..(4 * width) as usize]);
+            }
+        }
+        target.readback.unmap();
+        image::RgbaImage::from_raw(width, height, pixels).ok_or_else(|| GpuError::Readback("short image".to_owned()))
+    }
+
+    fn submit(&mut self, scene: &Scene, width: u32, height: u32, read_back: bool) -> bool {
+        let device = &self.context.device;
+        let resized = self
+            .target
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != (width, height));
+        if resized {
+            self.target = Some(Target::new(device, width, height));
+        }
+        let target = self.target.as_ref().expect("made above");
+        let view = View::new(scene, width, height);
+        self.renderer.prepare(device, &self.context.queue, scene, &view);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("offscreen"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("offscreen"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.color,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(self.renderer.background()),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.renderer.paint(&mut pass);
+        }
+        if read_back {
+            encoder.copy_texture_to_buffer(
+                target.color_texture.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &target.readback,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(target.padded_row),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+        self.context.queue.submit([encoder.finish()]);
+        if !read_back {
+            self.context.device.poll(wgpu::PollType::wait_indefinitely()).ok();
+        }
+        resized
+    }
+}

@@ -1,0 +1,288 @@
+//! The binary as a user runs it: `eval --json` numbers, `render` pixels against the core, errors.
+
+// Expected values are the hand-computed numbers of the lecture example, digits as computed.
+#![allow(clippy::approx_constant)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use glam::Vec3;
+use shading_explorer::render::View;
+use shading_explorer::scene;
+use shading_explorer::shading::evaluate;
+
+fn binary() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_shading-explorer"))
+}
+
+/// A fresh directory for one test's files.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("shading-explorer-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("writable temp dir");
+    path
+}
+
+/// The lecture example: n = z, a directional light at 45°, the eye on the normal;
+/// k_a = 0.1, k_d = 0.5, k_s = 0.8, α = 2, β = 8, I_a = 0.2, I_d = I_s = 1.
+const LECTURE_SCENE: &str = r#"
+[camera]
+eye = [0.0, 0.0, 5.0]
+[[lights]]
+direction = [1.0, 0.0, 1.0]
+ambient = [0.2, 0.2, 0.2]
+[[objects]]
+[objects.material]
+ambient = [0.1, 0.1, 0.1]
+diffuse = [0.5, 0.5, 0.5]
+specular = [0.8, 0.8, 0.8]
+shininess = 2.0
+halfway_exponent = 8.0
+"#;
+
+fn eval_json(scene: &Path, extra: &[&str]) -> serde_json::Value {
+    let out = binary()
+        .args(["eval", "--scene"])
+        .arg(scene)
+        .args(["--position", "0,0,0", "--normal", "0,0,1", "--json"])
+        .args(extra)
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+fn number(v: &serde_json::Value) -> f64 {
+    v.as_f64().expect("a number")
+}
+
+#[test]
+fn eval_json_gives_the_hand_computed_lecture_numbers() {
+    let dir = scratch("eval");
+    let scene = write(&dir, "lecture.toml", LECTURE_SCENE);
+    let phong = eval_json(&scene, &["--model", "phong"]);
+    for k in 0..3 {
+        assert!((number(&phong["color"][k]) - 0.773_553_4).abs() < 1e-6, "{phong}");
+        assert!((number(&phong["ambient"][k]) - 0.02).abs() < 1e-6);
+        assert!((number(&phong["diffuse"][k]) - 0.353_553_4).abs() < 1e-6);
+        assert!((number(&phong["specular"][k]) - 0.4).abs() < 1e-6);
+    }
+    let light = &phong["lights"][0];
+    assert!((number(&light["n_dot_l"]) - 0.707_106_8).abs() < 1e-6);
+    assert!((number(&light["v_dot_r"]) - 0.707_106_8).abs() < 1e-6);
+    assert!((number(&light["n_dot_h"]) - 0.923_879_5).abs() < 1e-6);
+    assert!(light["distance"].is_null(), "directional light has no distance");
+    assert_eq!(number(&light["attenuation"]), 1.0);
+    assert!((number(&light["h"][0]) - 0.382_683_4).abs() < 1e-6);
+
+    let blinn = eval_json(&scene, &["--model", "blinn"]);
+    assert!((number(&blinn["specular"][1]) - 0.424_632).abs() < 1e-6, "{blinn}");
+    assert!((number(&blinn["unclamped"][2]) - 0.798_185_4).abs() < 1e-6);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn eval_text_names_every_term() {
+    let dir = scratch("eval-text");
+    let scene = write(&dir, "lecture.toml", LECTURE_SCENE);
+    let out = binary()
+        .args(["eval", "--scene"])
+        .arg(&scene)
+        .args(["--position", "0,0,0", "--normal", "0,0,1"])
+        .output()
+        .expect("binary runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    for needle in [
+        "l·n = 0.707107",
+        "n·h = 0.923880",
+        "r = 2(l·n)n − l",
+        "colour",
+        "8-bit (204, 204, 204)",
+    ] {
+        assert!(text.contains(needle), "missing {needle} in\n{text}");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn bad_input_fails_with_one_clear_message() {
+    let dir = scratch("errors");
+    let bad = write(&dir, "bad.toml", "[[objects]]\n[objects.material]\nshininess = -1.0\n");
+    let out_png = dir.join("out.png");
+    let out = binary()
+        .arg("render")
+        .arg(&bad)
+        .arg("-o")
+        .arg(&out_png)
+        .output()
+        .expect("binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("bad.toml:3:13: objects[0].material.shininess"),
+        "{stderr}"
+    );
+    assert!(!out_png.exists(), "nothing is written on failure");
+
+    let out = binary()
+        .args(["eval", "--position", "0,0", "--normal", "0,0,1"])
+        .output()
+        .expect("binary runs");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("three numbers"));
+
+    let out = binary()
+        .args(["eval", "--position", "0,0,0", "--normal", "0,0,1", "--object", "9"])
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--object 9 does not exist"));
+
+    let out = binary()
+        .args(["render", "-o"])
+        .arg(&out_png)
+        .args(["--size", "0x10"])
+        .output()
+        .expect("runs");
+    assert!(!out.status.success());
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Renders `scene_text` with the binary and decodes the PNG.
+fn render(dir: &Path, scene_text: &str, extra: &[&str]) -> (scene::Scene, image::RgbaImage) {
+    let scene_path = write(dir, "scene.toml", scene_text);
+    let png = dir.join("out.png");
+    let out = binary()
+        .arg("render")
+        .arg(&scene_path)
+        .arg("-o")
+        .arg(&png)
+        .args(extra)
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let image = image::open(&png).expect("a PNG").to_rgba8();
+    (scene::load(&scene_path).expect("valid"), image)
+}
+
+/// The colour the core gives where the ray through pixel (x, y) meets the unit sphere.
+fn core_color_on_unit_sphere(scene: &scene::Scene, view: &View, x: u32, y: u32) -> Option<[u8; 4]> {
+    let (o, d) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
+    let half_b = o.dot(d);
+    let disc = half_b * half_b - (o.dot(o) - 1.0);
+    if disc < 0.0 {
+        return None;
+    }
+    let p = o + (-half_b - disc.sqrt()) * d;
+    let lights = scene.lights();
+    let b = evaluate(&scene.lighting(&lights), &scene.objects[0].material(), p, p);
+    Some(shading_explorer::render::to_rgba8(b.color))
+}
+
+const SPHERE_SCENE: &str = r#"
+model = "phong"
+[camera]
+eye = [0.0, 0.0, 4.0]
+fov_y_deg = 40.0
+[[lights]]
+position = [2.0, 3.0, 4.0]
+[[objects]]
+[objects.material]
+preset = "gold"
+"#;
+
+#[test]
+fn render_exact_sphere_matches_the_core_pixel_by_pixel() {
+    let dir = scratch("render-exact");
+    let (scene, image) = render(&dir, SPHERE_SCENE, &["--size", "96x64", "--exact-spheres"]);
+    assert_eq!(image.dimensions(), (96, 64));
+    let view = View::new(&scene, 96, 64);
+    let mut checked = 0;
+    for (x, y) in [(48, 32), (40, 20), (60, 40), (30, 32), (55, 12), (5, 5)] {
+        let expected = core_color_on_unit_sphere(&scene, &view, x, y);
+        let actual = image.get_pixel(x, y).0;
+        match expected {
+            Some(c) => {
+                checked += 1;
+                for k in 0..3 {
+                    assert!(
+                        c[k].abs_diff(actual[k]) <= 1,
+                        "pixel ({x}, {y}): core {c:?}, image {actual:?}"
+                    );
+                }
+            }
+            None => assert_eq!(
+                actual,
+                shading_explorer::render::to_rgba8(scene.background),
+                "background at ({x}, {y})"
+            ),
+        }
+    }
+    assert!(checked >= 5);
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn render_tessellated_sphere_is_close_to_the_core() {
+    let dir = scratch("render-mesh");
+    let text = SPHERE_SCENE.replace("[[objects]]", "[[objects]]\ntessellation = 64");
+    let (scene, image) = render(&dir, &text, &["--size", "96x64"]);
+    let view = View::new(&scene, 96, 64);
+    for (x, y) in [(48, 32), (40, 20), (60, 40)] {
+        let c = core_color_on_unit_sphere(&scene, &view, x, y).expect("on the sphere");
+        let actual = image.get_pixel(x, y).0;
+        for k in 0..3 {
+            assert!(
+                c[k].abs_diff(actual[k]) <= 3,
+                "pixel ({x}, {y}): core {c:?}, image {actual:?}"
+            );
+        }
+    }
+    let highlight = Vec3::from(
+        image.get_pixel(55, 24).0.map(f32::from)[..3]
+            .try_into()
+            .unwrap_or([0.0; 3]),
+    );
+    let shadow = Vec3::from(
+        image.get_pixel(36, 44).0.map(f32::from)[..3]
+            .try_into()
+            .unwrap_or([0.0; 3]),
+    );
+    assert!(
+        highlight.length() > shadow.length() + 50.0,
+        "lit toward the light: {highlight} vs {shadow}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn shipped_scenes_load_and_render() {
+    let dir = scratch("shipped");
+    for name in ["sphere", "teapot", "redbook-teapots"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join(format!("{name}.toml"));
+        let scene = scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let png = dir.join(format!("{name}.png"));
+        let out = binary()
+            .arg("render")
+            .arg(&path)
+            .arg("-o")
+            .arg(&png)
+            .args(["--size", "100x120"])
+            .output()
+            .expect("runs");
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let image = image::open(&png).expect("a PNG").to_rgba8();
+        let background = shading_explorer::render::to_rgba8(scene.background);
+        let lit = image.pixels().filter(|p| p.0 != background).count();
+        assert!(lit > 500, "{name}: only {lit} object pixels");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
