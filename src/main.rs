@@ -35,9 +35,12 @@ fn main() -> ExitCode {
         Some(Command::Eval(a)) => cli::eval(a),
         Some(Command::Render(a)) => cli::render(a),
         Some(Command::Bench(a)) => cli::bench(a),
-        None => Err(anyhow::anyhow!(
-            "no command given; try `shading-explorer render -o out.png` or `--help`"
-        )),
+        None => shading_explorer::app::run(shading_explorer::app::Options {
+            scene: args.scene.clone(),
+            screenshot: args.screenshot.clone(),
+            ephemeral: false,
+        })
+        .map(|()| String::new()),
     };
     match result {
         Ok(text) => {

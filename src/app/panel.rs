@@ -50,11 +50,15 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
 fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
     ui.horizontal(|ui| {
         let mut rgb = value.to_array();
-        ui.color_edit_button_rgb(&mut rgb);
+        let mut changed = ui.color_edit_button_rgb(&mut rgb).changed();
         for c in &mut rgb {
-            ui.add(egui::DragValue::new(c).speed(0.005).range(0.0..=1.0).max_decimals(3));
+            changed |= ui
+                .add(egui::DragValue::new(c).speed(0.005).range(0.0..=1.0).max_decimals(3))
+                .changed();
         }
-        *value = Vec3::from(rgb);
+        if changed {
+            *value = Vec3::from(rgb);
+        }
         ui.label(label);
     });
 }

@@ -29,6 +29,8 @@ pub struct Frame {
     pub pixels: Vec<[u8; 4]>,
     /// Object index per pixel; [`Frame::BACKGROUND`] where nothing was drawn.
     pub objects: Vec<u32>,
+    /// Normalized device depth per pixel (0 near, 1 far); infinity where nothing was drawn.
+    pub depth: Vec<f32>,
 }
 
 impl Frame {
@@ -148,6 +150,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
         height,
         pixels,
         objects: ids,
+        depth,
     }
 }
 

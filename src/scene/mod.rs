@@ -71,7 +71,7 @@ pub struct Camera {
 impl Default for Camera {
     fn default() -> Self {
         Self {
-            eye: Vec3::new(0.0, 0.0, 5.0),
+            eye: Vec3::new(0.0, 0.0, 5.5),
             target: Vec3::ZERO,
             up: Vec3::Y,
             projection: Projection::Perspective,

@@ -39,7 +39,9 @@ impl Target {
         let color_texture = texture(
             "offscreen colour",
             OFFSCREEN_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let depth_texture = texture("offscreen depth", DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
         // Rows of a texture-to-buffer copy must be padded to 256 bytes.

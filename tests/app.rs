@@ -1,0 +1,93 @@
+//! UI tests with egui_kittest: the panel edits the scene, and the renderer receives it.
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use shading_explorer::app::{ExplorerApp, Options};
+use shading_explorer::shading::Model;
+
+/// The app in a wgpu-backed harness; `None` (after saying why) without an adapter, unless
+/// SHADING_EXPLORER_REQUIRE_GPU=1 makes that a failure.
+fn harness() -> Option<Harness<'static, ExplorerApp>> {
+    if let Err(e) = shading_explorer::render::gpu::GpuContext::new() {
+        assert!(
+            std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_none_or(|v| v != "1"),
+            "SHADING_EXPLORER_REQUIRE_GPU=1 but {e}"
+        );
+        eprintln!("skipping UI test: {e}");
+        return None;
+    }
+    // The numeric drag values and path boxes carry their labels beside them, not as accessible
+    // names yet, so kittest's accessibility check is off (noted for the next engineer).
+    Some(
+        Harness::builder()
+            .with_size(egui::vec2(1100.0, 900.0))
+            .with_accessibility_check(false)
+            .wgpu()
+            .build_eframe(|cc| {
+                ExplorerApp::new(
+                    cc,
+                    Options {
+                        ephemeral: true,
+                        ..Options::default()
+                    },
+                )
+            }),
+    )
+}
+
+/// The model flag the renderer last uploaded (0 Phong, 1 Blinn).
+fn uploaded_model(app: &ExplorerApp) -> u32 {
+    let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
+    viewport.renderer().uploaded().0.expect("a frame was drawn").flags[0]
+}
+
+#[test]
+fn switching_the_model_reaches_the_renderer() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    assert_eq!(harness.state().scene.model, Model::Blinn);
+    assert_eq!(uploaded_model(harness.state()), 1);
+    harness.get_by_label("Phong (v·r)^α").click();
+    harness.run();
+    assert_eq!(harness.state().scene.model, Model::Phong);
+    assert_eq!(uploaded_model(harness.state()), 0);
+}
+
+#[test]
+fn moving_the_shininess_slider_changes_alpha_and_uniforms() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness
+        .get_by_role_and_label(Role::Slider, "α")
+        .set_value_accesskit(500.0);
+    harness.run();
+    let app = harness.state();
+    let material = app.scene.objects[0].material();
+    assert!((material.shininess - 500.0).abs() < 1.0, "α = {}", material.shininess);
+    assert!(
+        (material.halfway_exponent - 4.0 * material.shininess).abs() < 1e-3,
+        "β follows 4α while linked"
+    );
+    let objects = app.viewport.as_ref().expect("viewport").renderer().uploaded().2;
+    assert!(
+        (objects[0].material.exponents[0] - material.shininess).abs() < 1e-3,
+        "uniform α"
+    );
+}
+
+#[test]
+fn choosing_a_preset_sets_the_material() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.get_by_role_and_label(Role::ComboBox, "preset").click();
+    harness.run();
+    harness.get_by_label("ruby").click();
+    harness.run();
+    let app = harness.state();
+    assert_eq!(app.scene.objects[0].material.preset.as_deref(), Some("ruby"));
+    let ruby = shading_explorer::scene::preset_material("ruby").expect("known");
+    assert_eq!(app.scene.objects[0].material(), ruby);
+    let objects = app.viewport.as_ref().expect("viewport").renderer().uploaded().2;
+    assert!((objects[0].material.diffuse[0] - 0.61424).abs() < 1e-6, "uniform k_d");
+}

@@ -1,0 +1,328 @@
+//! The GPU held to the CPU core: struct layouts against naga's reflection of the WGSL, the
+//! compute evaluator against `shading::evaluate`, and GPU renders against CPU renders.
+//!
+//! Without an adapter these tests skip with a message, unless SHADING_EXPLORER_REQUIRE_GPU=1
+//! (set by .ci/run), which makes a missing adapter a failure.
+
+use glam::Vec3;
+use shading_explorer::render::cpu::{Frame, SphereMode, render as cpu_render};
+use shading_explorer::render::gpu::compute::Evaluator;
+use shading_explorer::render::gpu::layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject};
+use shading_explorer::render::gpu::{EVAL_WGSL, GpuContext, LIGHTING_WGSL, Offscreen, mesh_shader_source};
+use shading_explorer::scene::{
+    self, LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Shape, Tessellation,
+};
+use shading_explorer::shading::{Convention, Model, clamp_color, evaluate};
+
+/// The GPU, or `None` (after saying why) when there is none and none is required.
+fn gpu<T>(make: impl FnOnce() -> Result<T, shading_explorer::render::gpu::GpuError>) -> Option<T> {
+    match make() {
+        Ok(gpu) => Some(gpu),
+        Err(e) if std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_some_and(|v| v == "1") => {
+            panic!("SHADING_EXPLORER_REQUIRE_GPU=1 but {e}")
+        }
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    }
+}
+
+/// Size and member offsets of a WGSL struct, from naga's reflection.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
+    let (_, ty) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some(name))
+        .expect("struct exists");
+    let naga::TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{name} is not a struct")
+    };
+    (
+        *span,
+        members
+            .iter()
+            .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+            .collect(),
+    )
+}
+
+/// A struct's name, Rust size, and Rust field offsets.
+type RustLayout<'a> = (&'a str, usize, Vec<(&'a str, usize)>);
+
+#[test]
+fn gpu_layout_matches_wgsl() {
+    use std::mem::{offset_of, size_of};
+    let module = naga::front::wgsl::parse_str(&mesh_shader_source()).expect("mesh shader parses");
+    naga::front::wgsl::parse_str(&format!("{LIGHTING_WGSL}\n{EVAL_WGSL}")).expect("eval shader parses");
+    let cases: [RustLayout<'_>; 4] = [
+        (
+            "Light",
+            size_of::<GpuLight>(),
+            vec![
+                ("place", offset_of!(GpuLight, place)),
+                ("ambient", offset_of!(GpuLight, ambient)),
+                ("diffuse", offset_of!(GpuLight, diffuse)),
+                ("specular", offset_of!(GpuLight, specular)),
+                ("attenuation", offset_of!(GpuLight, attenuation)),
+            ],
+        ),
+        (
+            "Material",
+            size_of::<GpuMaterial>(),
+            vec![
+                ("ambient", offset_of!(GpuMaterial, ambient)),
+                ("diffuse", offset_of!(GpuMaterial, diffuse)),
+                ("specular", offset_of!(GpuMaterial, specular)),
+                ("emission", offset_of!(GpuMaterial, emission)),
+                ("exponents", offset_of!(GpuMaterial, exponents)),
+            ],
+        ),
+        (
+            "Frame",
+            size_of::<GpuFrame>(),
+            vec![
+                ("clip_from_world", offset_of!(GpuFrame, clip_from_world)),
+                ("viewer", offset_of!(GpuFrame, viewer)),
+                ("global_ambient", offset_of!(GpuFrame, global_ambient)),
+                ("flags", offset_of!(GpuFrame, flags)),
+            ],
+        ),
+        (
+            "Object",
+            size_of::<GpuObject>(),
+            vec![
+                ("world_from_object", offset_of!(GpuObject, world_from_object)),
+                ("normal_matrix", offset_of!(GpuObject, normal_matrix)),
+                ("material", offset_of!(GpuObject, material)),
+            ],
+        ),
+    ];
+    for (name, size, fields) in cases {
+        let (span, members) = wgsl_layout(&module, name);
+        assert_eq!(span as usize, size, "size of {name}");
+        let rust: Vec<(String, u32)> = fields.iter().map(|(n, o)| ((*n).to_owned(), *o as u32)).collect();
+        assert_eq!(members, rust, "members of {name}");
+    }
+}
+
+/// A small deterministic generator (xorshift) so the cases are the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.next()
+    }
+
+    fn vec(&mut self, lo: f32, hi: f32) -> Vec3 {
+        Vec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
+    }
+}
+
+/// A random scene: 1 to 4 lights, point or directional, either model, convention and viewer.
+fn random_scene(rng: &mut Rng) -> Scene {
+    let mut scene = Scene::default();
+    scene.model = if rng.next() < 0.5 { Model::Phong } else { Model::Blinn };
+    scene.convention = if rng.next() < 0.5 {
+        Convention::Lecture
+    } else {
+        Convention::OpenGl
+    };
+    scene.viewer = if rng.next() < 0.5 {
+        scene::ViewerMode::Local
+    } else {
+        scene::ViewerMode::Infinite
+    };
+    scene.camera.eye = rng.vec(-6.0, 6.0);
+    scene.global_ambient = rng.vec(0.0, 0.3);
+    scene.lights = (0..1 + (rng.next() * 3.99) as usize)
+        .map(|_| {
+            let place = rng.vec(-5.0, 5.0);
+            let mut light = if rng.next() < 0.5 {
+                LightSpec::point(place)
+            } else {
+                LightSpec {
+                    direction: Some(place),
+                    ..LightSpec::default()
+                }
+            };
+            light.ambient = rng.vec(0.0, 0.5);
+            light.diffuse = rng.vec(0.0, 2.0);
+            light.specular = rng.vec(0.0, 2.0);
+            light.attenuation = Vec3::new(rng.range(0.2, 1.0), rng.range(0.0, 0.3), rng.range(0.0, 0.1));
+            light
+        })
+        .collect();
+    scene
+}
+
+/// Every case of the stability contract, at the origin with n = z.
+fn contract_cases(scene: &mut Scene) -> Vec<(Vec3, Vec3)> {
+    scene.camera.eye = Vec3::new(0.0, 0.0, 5.0);
+    scene.lights = vec![
+        LightSpec::point(Vec3::new(0.0, 0.0, 0.0)),
+        LightSpec {
+            direction: Some(Vec3::new(0.6, 0.0, 0.8)),
+            ..LightSpec::default()
+        },
+    ];
+    vec![
+        (Vec3::ZERO, Vec3::Z),                                  // light on the point
+        (Vec3::ZERO, Vec3::ZERO),                               // zero normal
+        (Vec3::new(0.0, 0.0, 5.0), Vec3::Z),                    // eye on the point (local viewer)
+        (Vec3::ZERO, -Vec3::Z),                                 // light behind the surface
+        (Vec3::new(1.0, 0.0, 0.0), Vec3::new(-0.6, 0.0, -0.8)), // l = -v possible under some viewers
+        (Vec3::new(1e20, 0.0, 0.0), Vec3::new(1e-30, 0.0, 1e-30)),
+    ]
+}
+
+#[test]
+fn compute_shader_matches_core_on_ten_thousand_cases() {
+    let Some(context) = gpu(GpuContext::new) else { return };
+    let evaluator = Evaluator::new(&context);
+    let mut rng = Rng(0x5eed_1234_abcd_ef01);
+    let mut total = 0;
+    let (mut worst_clamped, mut worst_relative) = (0.0f32, 0.0f32);
+    for batch in 0..48 {
+        let mut scene = random_scene(&mut rng);
+        let mut cases: Vec<(Vec3, Vec3)> = (0..224).map(|_| (rng.vec(-2.0, 2.0), rng.vec(-1.0, 1.0))).collect();
+        let mut material =
+            scene::preset_material(scene::red_book_names().nth(batch % 24).expect("24 presets")).expect("known");
+        material.shininess = [0.0, 1.0, 12.8, 76.8, 1000.0, 10_000.0][batch % 6];
+        material.halfway_exponent = [0.0, 4.0, 51.2, 307.2, 4000.0, 40_000.0][(batch / 6) % 6];
+        if batch % 8 == 0 {
+            cases.extend(contract_cases(&mut scene));
+        }
+        let gpu = evaluator
+            .evaluate(&context, &scene, &material, &cases)
+            .expect("GPU evaluation");
+        let lights = scene.lights();
+        let lighting = scene.lighting(&lights);
+        for ((p, n), g) in cases.iter().zip(&gpu) {
+            let cpu = evaluate(&lighting, &material, *p, *n);
+            assert!(g.is_finite(), "GPU NaN/inf at p {p} n {n}: {g}");
+            let clamped = (clamp_color(*g) - cpu.color).abs().max_element();
+            let relative = (*g - cpu.unclamped).abs().max_element() / cpu.unclamped.abs().max_element().max(1.0);
+            worst_clamped = worst_clamped.max(clamped);
+            worst_relative = worst_relative.max(relative);
+            assert!(
+                clamped <= 1e-5,
+                "clamped colours differ by {clamped} at p {p} n {n}: GPU {g}, CPU {}",
+                cpu.unclamped
+            );
+            assert!(
+                relative <= 1e-5,
+                "unclamped values differ by {relative} (relative) at p {p} n {n}"
+            );
+        }
+        total += cases.len();
+    }
+    assert!(total >= 10_000, "{total} cases");
+    eprintln!("{total} cases: worst clamped difference {worst_clamped:e}, worst relative {worst_relative:e}");
+}
+
+/// Largest depth step between neighbours on one smooth surface (normalized device depth).
+const DEPTH_STEP: f32 = 2e-3;
+
+/// Silhouette pixels: the 3×3 neighbourhood in the CPU frame holds more than one object id (or
+/// background), or a depth step larger than [`DEPTH_STEP`] (one part of an object in front of
+/// another, such as the teapot's handle over its body).
+fn silhouette(frame: &Frame, x: u32, y: u32) -> bool {
+    let at = (y * frame.width + x) as usize;
+    let (id, depth) = (frame.objects[at], frame.depth[at]);
+    (-1i32..=1).any(|dy| {
+        (-1i32..=1).any(|dx| {
+            let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+            nx < 0
+                || ny < 0
+                || nx >= frame.width as i32
+                || ny >= frame.height as i32
+                || frame.objects[(ny as u32 * frame.width + nx as u32) as usize] != id
+                || (frame.depth[(ny as u32 * frame.width + nx as u32) as usize] - depth).abs() > DEPTH_STEP
+        })
+    })
+}
+
+fn one_object_scene(shape: Shape, model: Model, shading: ShadingFrequency) -> Scene {
+    let mut scene = Scene {
+        model,
+        shading,
+        ..Scene::default()
+    };
+    scene.camera.eye = Vec3::new(0.3, 0.8, 3.5);
+    scene.objects = vec![ObjectSpec {
+        shape,
+        tessellation: Tessellation::Level(if shape == Shape::Sphere { 24 } else { 10 }),
+        material: MaterialSpec::from_preset("gold"),
+        ..ObjectSpec::default()
+    }];
+    scene
+}
+
+#[test]
+fn gpu_renders_match_cpu_renders() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let (w, h) = (160, 120);
+    for shape in [Shape::Sphere, Shape::Teapot] {
+        for model in [Model::Phong, Model::Blinn] {
+            for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
+                let scene = one_object_scene(shape, model, shading);
+                let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+                let image = gpu.render(&scene, w, h).expect("GPU render");
+                let (mut within_one, mut interior, mut worst_interior) = (0, 0, 0u8);
+                for y in 0..h {
+                    for x in 0..w {
+                        let (c, g) = (cpu.pixel(x, y), image.get_pixel(x, y).0);
+                        let d = (0..3).map(|k| c[k].abs_diff(g[k])).max().unwrap_or(0);
+                        within_one += usize::from(d <= 1);
+                        if !silhouette(&cpu, x, y) {
+                            interior += 1;
+                            worst_interior = worst_interior.max(d);
+                        }
+                    }
+                }
+                let share = within_one as f64 / f64::from(w * h);
+                let what = format!("{shape:?} {model:?} {shading:?}");
+                assert!(
+                    share >= 0.995,
+                    "{what}: only {:.3}% of pixels within 1/255",
+                    100.0 * share
+                );
+                assert!(
+                    worst_interior <= 3,
+                    "{what}: an interior pixel is off by {worst_interior}/255"
+                );
+                assert!(interior > 2000, "{what}: the object covers the image");
+            }
+        }
+    }
+}
+
+#[test]
+fn renderer_uploads_what_the_scene_says() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let mut scene = Scene::default();
+    gpu.draw(&scene, 64, 48);
+    let (frame, lights, objects) = gpu.renderer().uploaded();
+    assert_eq!(
+        frame.expect("uploaded").flags,
+        [1, 0, 1, 1],
+        "Blinn, lecture, one light, local viewer"
+    );
+    assert_eq!(lights.len(), 1);
+    assert_eq!(objects.len(), 2);
+    assert!((objects[0].material.exponents[0] - 51.2).abs() < 1e-4, "gold α");
+    scene.model = Model::Phong;
+    scene.lights.push(LightSpec::point(Vec3::ONE));
+    gpu.draw(&scene, 64, 48);
+    let (frame, lights, _) = gpu.renderer().uploaded();
+    assert_eq!(frame.expect("uploaded").flags[..3], [0, 0, 2]);
+    assert_eq!(lights.len(), 2);
+}

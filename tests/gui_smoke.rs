@@ -1,0 +1,68 @@
+//! The real binary in a real window: Xvfb, `--screenshot`, and a look at the picture.
+//! Skips without Xvfb unless SHADING_EXPLORER_REQUIRE_GPU=1 (CI installs it).
+
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+fn required() -> bool {
+    std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_some_and(|v| v == "1")
+}
+
+#[test]
+fn app_window_screenshot_shows_the_lit_objects() {
+    let display = format!(":{}", 90 + std::process::id() % 9);
+    let xvfb = Command::new("Xvfb")
+        .args([display.as_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut xvfb = match xvfb {
+        Ok(child) => child,
+        Err(e) if required() => panic!("SHADING_EXPLORER_REQUIRE_GPU=1 but Xvfb did not start: {e}"),
+        Err(e) => return eprintln!("skipping GUI smoke test: no Xvfb ({e})"),
+    };
+    std::thread::sleep(Duration::from_millis(800));
+    let dir = std::env::temp_dir().join(format!("shading-explorer-gui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let shot = dir.join("shot.png");
+    let runtime = dir.join("xdg");
+    std::fs::create_dir_all(&runtime).expect("runtime dir");
+    let out = Command::new(env!("CARGO_BIN_EXE_shading-explorer"))
+        .arg("--screenshot")
+        .arg(&shot)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", &runtime)
+        .env("HOME", &dir)
+        .output();
+    xvfb.kill().ok();
+    xvfb.wait().ok();
+    let out = out.expect("binary runs");
+    assert!(
+        out.status.success(),
+        "app failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let image = image::open(&shot).expect("a screenshot PNG").to_rgba8();
+    let (w, h) = image.dimensions();
+    assert!(w > 200 && h > 200, "viewport-sized: {w}x{h}");
+    let background = image.get_pixel(2, 2).0;
+    let lit = image
+        .pixels()
+        .filter(|p| p.0[..3].iter().zip(&background[..3]).any(|(a, b)| a.abs_diff(*b) > 20))
+        .count();
+    assert!(lit as u32 > w * h / 10, "objects cover the view: {lit} pixels");
+    let (mut best, mut at) = (0u32, (0, 0));
+    for (x, y, p) in image.enumerate_pixels() {
+        let v = p.0[..3].iter().map(|&c| u32::from(c)).sum();
+        if v > best {
+            (best, at) = (v, (x, y));
+        }
+    }
+    assert!(best > 3 * 230, "a near-white highlight: {best}");
+    assert!(
+        at.1 < h / 2,
+        "the highlight faces the light above the scene: at {at:?} in {w}x{h}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
