@@ -27,6 +27,10 @@ enum Command {
     Render(cli::RenderArgs),
     /// Time offscreen frames of a scene.
     Bench(cli::BenchArgs),
+    /// Render a labelled grid of one scene under varied parameters.
+    Compare(cli::CompareArgs),
+    /// Measure speed against accuracy and draw a chart.
+    Chart(cli::ChartArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +39,8 @@ fn main() -> ExitCode {
         Some(Command::Eval(a)) => cli::eval(a),
         Some(Command::Render(a)) => cli::render(a),
         Some(Command::Bench(a)) => cli::bench(a),
+        Some(Command::Compare(a)) => cli::compare(a),
+        Some(Command::Chart(a)) => cli::chart(a),
         None => shading_explorer::app::run(shading_explorer::app::Options {
             scene: args.scene.clone(),
             screenshot: args.screenshot.clone(),

@@ -1,12 +1,16 @@
 //! Command-line commands. `main.rs` parses the arguments and calls one of these.
 
 mod bench;
+mod chart;
+mod compare;
 mod eval;
 mod render;
 
 pub use bench::{BenchArgs, bench};
+pub use chart::{ChartArgs, ChartKind, chart};
+pub use compare::{CompareArgs, compare};
 pub use eval::{EvalArgs, eval};
-pub use render::{Backend, RenderArgs, render, write_png};
+pub use render::{Backend, RenderArgs, open_gpu, render, render_image, write_png};
 
 use std::path::Path;
 

@@ -41,18 +41,10 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     if args.exact_spheres && args.backend == Some(Backend::Gpu) {
         anyhow::bail!("--exact-spheres ray-casts on the CPU; use it with --backend cpu");
     }
-    let use_gpu = !args.exact_spheres && args.backend != Some(Backend::Cpu);
-    let gpu = if use_gpu {
-        match Offscreen::new() {
-            Ok(gpu) => Some(gpu),
-            Err(e) if args.backend == Some(Backend::Gpu) => return Err(e.into()),
-            Err(e) => {
-                eprintln!("note: {e}; rendering on the CPU instead");
-                None
-            }
-        }
-    } else {
+    let gpu = if args.exact_spheres {
         None
+    } else {
+        open_gpu(args.backend)?
     };
     let (image, backend) = match gpu {
         Some(mut gpu) => (
@@ -70,6 +62,35 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     };
     write_png(&image, &args.output)?;
     Ok(format!("wrote {} ({width}x{height}, {backend})", args.output.display()))
+}
+
+/// The GPU renderer for `requested` (`None` means GPU with a CPU fallback): `Ok(None)` when
+/// the CPU should draw, an error when the GPU was asked for and there is none.
+pub fn open_gpu(requested: Option<Backend>) -> anyhow::Result<Option<Offscreen>> {
+    if requested == Some(Backend::Cpu) {
+        return Ok(None);
+    }
+    match Offscreen::new() {
+        Ok(gpu) => Ok(Some(gpu)),
+        Err(e) if requested == Some(Backend::Gpu) => Err(e.into()),
+        Err(e) => {
+            eprintln!("note: {e}; rendering on the CPU instead");
+            Ok(None)
+        }
+    }
+}
+
+/// Renders one image on the GPU if there is one, else on the CPU (tessellated spheres).
+pub fn render_image(
+    gpu: Option<&mut Offscreen>,
+    scene: &crate::scene::Scene,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<image::RgbaImage> {
+    Ok(match gpu {
+        Some(gpu) => gpu.render(scene, width, height)?,
+        None => cpu_render(scene, width, height, SphereMode::Tessellated).to_image(),
+    })
 }
 
 /// Encodes `image` as PNG and writes it through a temporary file and a rename.

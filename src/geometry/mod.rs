@@ -107,8 +107,12 @@ impl Mesh {
     /// The mesh carried to world space: positions by the matrix, normals by its inverse transpose.
     #[must_use]
     pub fn transformed(&self, transform: &Transform) -> Mesh {
-        let world_from_object = transform.world_from_object();
-        let normal_matrix = transform.normal_matrix();
+        self.transformed_by(transform.world_from_object(), transform.normal_matrix())
+    }
+
+    /// The mesh carried by `world_from_object`, its normals by `normal_matrix` (renormalized).
+    #[must_use]
+    pub fn transformed_by(&self, world_from_object: glam::Mat4, normal_matrix: glam::Mat3) -> Mesh {
         Mesh {
             positions: self
                 .positions

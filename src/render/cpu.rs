@@ -364,3 +364,59 @@ fn unit_sphere_hit(o: Vec3, d: Vec3) -> Option<f32> {
         .into_iter()
         .find(|&t| t >= 0.0)
 }
+
+/// Rasterizes a world-space `mesh` carrying one attribute per vertex, and returns per pixel the
+/// perspective-correct interpolated attribute of the nearest triangle (`None` where none is).
+/// The ground truth uses it to find each pixel's patch and (u, v) on the teapot.
+#[must_use]
+pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes: &[Vec3]) -> Vec<Option<Vec3>> {
+    let size = (view.width * view.height) as usize;
+    let mut out = vec![None; size];
+    let mut depth = vec![f32::INFINITY; size];
+    for t in mesh.indices.chunks_exact(3) {
+        let corners = [0, 1, 2].map(|k| {
+            let i = t[k] as usize;
+            let position = mesh.positions[i];
+            ClipVertex {
+                clip: view.clip(position),
+                position,
+                normal: Vec3::ZERO,
+                color: attributes[i],
+            }
+        });
+        for triangle in clip_near(corners) {
+            let Some(s) = to_screen(&triangle, view, 0) else {
+                continue;
+            };
+            let mut v = s.v;
+            let area = edge((v[0].x, v[0].y), (v[1].x, v[1].y), (v[2].x, v[2].y));
+            if area == 0.0 || !area.is_finite() {
+                continue;
+            }
+            if area < 0.0 {
+                v.swap(1, 2);
+            }
+            let p = v.map(|q| (q.x, q.y));
+            let x_min = p.iter().map(|q| q.0).fold(f32::INFINITY, f32::min).max(0.0).floor() as u32;
+            let x_max = (p.iter().map(|q| q.0).fold(0.0, f32::max).ceil() as u32).min(view.width);
+            for y in s.rows.0..s.rows.1 {
+                for x in x_min..x_max {
+                    let c = (x as f32 + 0.5, y as f32 + 0.5);
+                    let e = [edge(p[1], p[2], c), edge(p[2], p[0], c), edge(p[0], p[1], c)];
+                    if e.iter().any(|&w| w < 0.0) {
+                        continue;
+                    }
+                    let b = e.map(|w| w / area.abs());
+                    let z = b[0] * v[0].depth + b[1] * v[1].depth + b[2] * v[2].depth;
+                    let i = (y * view.width + x) as usize;
+                    if z < depth[i] && (0.0..=1.0).contains(&z) {
+                        let inv_w = b[0] * v[0].inv_w + b[1] * v[1].inv_w + b[2] * v[2].inv_w;
+                        depth[i] = z;
+                        out[i] = Some((b[0] * v[0].color + b[1] * v[1].color + b[2] * v[2].color) / inv_w);
+                    }
+                }
+            }
+        }
+    }
+    out
+}

@@ -120,12 +120,26 @@ impl View {
     }
 }
 
-/// The tessellation level for an object: its fixed level, or for `"auto"` the coarsest whose
-/// chords stay within half a pixel of the true surface on screen.
+/// One 8-bit colour step.
+const COLOR_STEP: f32 = 1.0 / 255.0;
+
+/// The tessellation level for an object: its fixed level, or for `"auto"` the coarsest that
+/// models no more than the picture needs (in sphere bands; a teapot patch spans about a quarter
+/// turn of normal, so its level is half the bands):
 ///
-/// A sphere of r pixels cut into arcs of angle θ deviates by r(1 − cos(θ/2)) at the chord
-/// middle; requiring ≤ 0.5 px gives θ = 2 acos(1 − 0.5/r) and `bands` = ⌈π/θ⌉. A teapot patch
-/// spans about a quarter turn of the body, so its level is half the sphere's bands.
+/// - geometry: a sphere of r pixels cut into arcs of angle Δ deviates by r(1 − cos(Δ/2)) from
+///   its chords; requiring ≤ 0.5 px gives Δ_geo = 2 acos(1 − 0.5/r);
+/// - shading, with the lobe S(φ) = cos^e φ ≈ exp(−eφ²/2) of exponent e (α for Phong, β for
+///   Blinn), strength k = max k_s I_s, and m = 2 for Phong (v·r turns twice as fast as n) or 1
+///   for Blinn: per vertex, linear interpolation of S over m·Δ errs by k e (mΔ)²/8, so
+///   Δ_vertex = √(8/(255 k e))/m (and √(8/(255 k_d I_d)) for the diffuse cosine); per fragment,
+///   the interpolated normal errs by about Δ²/8, and |S'| ≤ 0.61√e, so
+///   Δ_fragment = √(8/(255 · 0.61 k m √e)); face normals err by up to 0.7Δ (first order), so
+///   Δ_face = 1/(255 · 0.7 (0.61 k m √e + k_d I_d));
+/// - no finer than edges of 2 pixels (π r / 2 bands): beyond that the pixels sample the
+///   shading themselves, so the shading bound gives way to the pixel grid.
+///
+/// bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)), at least 8, at most the largest level.
 #[must_use]
 pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
     let object = &scene.objects[index];
@@ -134,15 +148,80 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
         Tessellation::Auto => {
             let radius = shape_radius(object.shape) * object.transform().max_scale();
             let pixels = view.projected_radius(object.translate, radius).max(1.0);
-            let theta = 2.0 * (1.0 - 0.5 / pixels).max(-1.0).acos();
-            let bands = (std::f32::consts::PI / theta).ceil() as i64;
+            let faceted = object.shape == Shape::Sphere && object.normals == crate::geometry::SphereNormals::Face;
+            let bands = auto_bands(scene, &object.material(), faceted, pixels);
             match object.shape {
-                Shape::Sphere => bands.max(8),
-                Shape::Teapot => (bands / 2).max(4),
+                Shape::Sphere => bands,
+                Shape::Teapot => (bands + 1) / 2,
             }
         }
     };
     level.clamp(MIN_TESSELLATION, MAX_TESSELLATION) as u32
+}
+
+/// The sphere bands the `"auto"` rule asks for, for an object of `pixels` radius on screen.
+#[must_use]
+pub fn auto_bands(scene: &Scene, material: &Material, faceted: bool, pixels: f32) -> i64 {
+    use std::f32::consts::PI;
+    let geometric = PI / (2.0 * (1.0 - 0.5 / pixels).max(-1.0).acos());
+    let strength = |k: Vec3, i: fn(&crate::scene::LightSpec) -> Vec3| {
+        scene
+            .lights
+            .iter()
+            .map(|l| (k * i(l)).max_element())
+            .fold(0.0f32, f32::max)
+    };
+    let specular = strength(material.specular, |l| l.specular);
+    let diffuse = strength(material.diffuse, |l| l.diffuse);
+    let (exponent, m) = match scene.model {
+        crate::shading::Model::Phong => (material.shininess, 2.0),
+        crate::shading::Model::Blinn => (material.halfway_exponent, 1.0),
+    };
+    let lobe_slope = 0.61 * specular * m * exponent.sqrt();
+    let step = match scene.shading {
+        _ if faceted => COLOR_STEP / (0.7 * (lobe_slope + diffuse)).max(1e-6),
+        crate::scene::ShadingFrequency::Vertex => {
+            let lobe = (8.0 * COLOR_STEP / (specular * exponent).max(1e-6)).sqrt() / m;
+            lobe.min((8.0 * COLOR_STEP / diffuse.max(1e-6)).sqrt())
+        }
+        crate::scene::ShadingFrequency::Fragment => (8.0 * COLOR_STEP / lobe_slope.max(1e-6)).sqrt(),
+    };
+    let shading = PI / step;
+    let pixel_limit = PI * pixels / 2.0;
+    (geometric.max(shading.min(pixel_limit)).ceil() as i64).max(8)
+}
+
+/// Whether a sphere of `radius` around `centre` can show in the view (a conservative test
+/// against the clip-space frustum of its bounding box corners).
+#[must_use]
+pub fn in_view(view: &View, centre: Vec3, radius: f32) -> bool {
+    let corners = (0..8).map(|k| {
+        let sign = Vec3::new(
+            if k & 1 == 0 { -1.0 } else { 1.0 },
+            if k & 2 == 0 { -1.0 } else { 1.0 },
+            if k & 4 == 0 { -1.0 } else { 1.0 },
+        );
+        view.clip(centre + radius * sign)
+    });
+    let clips: Vec<Vec4> = corners.collect();
+    let outside = |test: fn(&Vec4) -> bool| clips.iter().all(test);
+    !(outside(|c| c.x > c.w)
+        || outside(|c| c.x < -c.w)
+        || outside(|c| c.y > c.w)
+        || outside(|c| c.y < -c.w)
+        || outside(|c| c.z < 0.0)
+        || outside(|c| c.z > c.w))
+}
+
+/// Whether object `index` of `scene` can show in `view`.
+#[must_use]
+pub fn object_in_view(scene: &Scene, index: usize, view: &View) -> bool {
+    let object = &scene.objects[index];
+    in_view(
+        view,
+        object.translate,
+        shape_radius(object.shape) * object.transform().max_scale(),
+    )
 }
 
 /// The object's mesh in its own space at `level`.
@@ -166,16 +245,18 @@ pub struct DrawObject {
     pub material: Material,
 }
 
-/// Every object of the scene as a world-space mesh at its level for `view`.
+/// Every object of the scene that can show in `view`, as a world-space mesh at its level.
 #[must_use]
 pub fn draw_objects(scene: &Scene, view: &View) -> Vec<DrawObject> {
     (0..scene.objects.len())
+        .filter(|&index| object_in_view(scene, index, view))
         .map(|index| {
             let level = tessellation_level(scene, index, view);
             let object = &scene.objects[index];
             DrawObject {
                 index,
-                mesh: object_mesh(scene, index, level).transformed(&object.transform()),
+                mesh: object_mesh(scene, index, level)
+                    .transformed_by(object.transform().world_from_object(), object.normal_matrix()),
                 material: object.material(),
             }
         })

@@ -244,6 +244,17 @@ impl MaterialSpec {
     }
 }
 
+/// How an object's normals are carried to world space.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalMatrix {
+    /// The inverse transpose of the upper 3×3 (right under any scale).
+    #[default]
+    InverseTranspose,
+    /// The plain upper 3×3 (wrong under non-uniform scale; for showing why).
+    Plain,
+}
+
 /// One object of the scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -260,6 +271,8 @@ pub struct ObjectSpec {
     pub tessellation: Tessellation,
     /// How a sphere's normals are found (ignored for teapots).
     pub normals: SphereNormals,
+    /// How normals are carried to world space.
+    pub normal_matrix: NormalMatrix,
     /// The material.
     pub material: MaterialSpec,
 }
@@ -273,6 +286,7 @@ impl Default for ObjectSpec {
             rotate_deg: Vec3::ZERO,
             tessellation: Tessellation::Auto,
             normals: SphereNormals::Gradient,
+            normal_matrix: NormalMatrix::InverseTranspose,
             material: MaterialSpec::default(),
         }
     }
@@ -286,6 +300,15 @@ impl ObjectSpec {
             translate: self.translate,
             scale: self.scale,
             rotate_deg: self.rotate_deg,
+        }
+    }
+
+    /// The matrix that carries this object's normals to world space.
+    #[must_use]
+    pub fn normal_matrix(&self) -> glam::Mat3 {
+        match self.normal_matrix {
+            NormalMatrix::InverseTranspose => self.transform().normal_matrix(),
+            NormalMatrix::Plain => glam::Mat3::from_mat4(self.transform().world_from_object()),
         }
     }
 

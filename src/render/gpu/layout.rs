@@ -140,7 +140,7 @@ impl GpuObject {
         let transform = object.transform();
         Self {
             world_from_object: transform.world_from_object().to_cols_array_2d(),
-            normal_matrix: Mat4::from_mat3(transform.normal_matrix()).to_cols_array_2d(),
+            normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
             material: GpuMaterial::new(&object.material()),
         }
     }

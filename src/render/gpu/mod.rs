@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use wgpu::util::DeviceExt as _;
 
 use crate::geometry::SphereNormals;
-use crate::render::{View, object_mesh, tessellation_level};
+use crate::render::{View, object_in_view, object_mesh, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFrame, GpuLight, GpuObject};
 
@@ -334,6 +334,9 @@ impl MeshRenderer {
         self.draws.clear();
         self.triangles = 0;
         for (index, object) in scene.objects.iter().enumerate() {
+            if !object_in_view(scene, index, view) {
+                continue;
+            }
             let level = tessellation_level(scene, index, view);
             let normals = if object.shape == Shape::Sphere {
                 object.normals

@@ -1,0 +1,396 @@
+//! Speed against accuracy: every shading method measured on a scene (cost and error), and the
+//! chart of error against cost with the Pareto front and the auto level of detail marked.
+
+use std::time::Instant;
+
+use plotters::prelude::*;
+
+use super::{ErrorStats, font, ground_truth, measure};
+use crate::geometry::SphereNormals;
+use crate::render::cpu::{SphereMode, render};
+use crate::render::gpu::{Offscreen, Timing};
+use crate::render::{View, draw_objects, tessellation_level};
+use crate::scene::{Scene, ShadingFrequency, Shape, Tessellation};
+use crate::shading::Model;
+
+/// Fixed levels tried, coarse to fine; the sweep stops early once the picture stops changing.
+pub const LEVELS: [u32; 11] = [4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128];
+
+/// One way of shading the scene.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Method {
+    /// Phong or Blinn.
+    pub model: Model,
+    /// Per vertex or per fragment.
+    pub shading: ShadingFrequency,
+    /// Sphere normals (the scene's own when it has no sphere).
+    pub normals: SphereNormals,
+}
+
+impl Method {
+    /// Short label, e.g. `Blinn fragment gradient`.
+    #[must_use]
+    pub fn label(&self, spheres: bool) -> String {
+        let base = format!("{:?} {:?}", self.model, self.shading).to_lowercase();
+        if spheres {
+            format!("{base} {:?}", self.normals).to_lowercase()
+        } else {
+            base
+        }
+    }
+}
+
+/// One measured configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// The method.
+    pub method: Method,
+    /// Whether this is the `"auto"` choice.
+    pub auto: bool,
+    /// The level drawn (for auto: the level of the first object).
+    pub level: u32,
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// Median milliseconds per frame.
+    pub median_ms: f64,
+    /// Error against the ground truth.
+    pub error: ErrorStats,
+}
+
+/// What the measurement renders and times with.
+pub struct Setup<'a> {
+    /// Image width and height.
+    pub size: (u32, u32),
+    /// Frames timed per configuration (GPU) after two warm-ups.
+    pub frames: usize,
+    /// The GPU, or `None` to time the CPU renderer.
+    pub gpu: Option<&'a mut Offscreen>,
+}
+
+/// `scene` drawn with `method` at `level` (`None`: auto) for every object.
+#[must_use]
+pub fn configure(scene: &Scene, method: Method, level: Option<u32>) -> Scene {
+    let mut s = scene.clone();
+    s.model = method.model;
+    s.shading = method.shading;
+    for object in &mut s.objects {
+        object.tessellation = level.map_or(Tessellation::Auto, |l| Tessellation::Level(i64::from(l)));
+        if object.shape == Shape::Sphere {
+            object.normals = method.normals;
+        }
+    }
+    s
+}
+
+/// Every method the scene can be drawn with.
+#[must_use]
+pub fn methods(scene: &Scene) -> Vec<Method> {
+    let spheres = scene.objects.iter().any(|o| o.shape == Shape::Sphere);
+    let normals: &[SphereNormals] = if spheres {
+        &[
+            SphereNormals::Gradient,
+            SphereNormals::Parametric,
+            SphereNormals::Averaged,
+            SphereNormals::Face,
+        ]
+    } else {
+        &[SphereNormals::Gradient]
+    };
+    let mut out = Vec::new();
+    for model in [Model::Phong, Model::Blinn] {
+        for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
+            for &n in normals {
+                out.push(Method {
+                    model,
+                    shading,
+                    normals: n,
+                });
+            }
+        }
+    }
+    out
+}
+
+fn time_ms(setup: &mut Setup<'_>, scene: &Scene) -> (f64, usize) {
+    let (w, h) = setup.size;
+    match setup.gpu.as_deref_mut() {
+        Some(gpu) => {
+            gpu.draw(scene, w, h);
+            gpu.draw(scene, w, h);
+            let samples = (0..setup.frames)
+                .map(|_| {
+                    let start = Instant::now();
+                    gpu.draw(scene, w, h);
+                    start.elapsed().as_secs_f64() * 1e3
+                })
+                .collect();
+            (Timing::from_samples(samples).median_ms, gpu.renderer().triangle_count())
+        }
+        None => {
+            let samples = (0..3)
+                .map(|_| {
+                    let start = Instant::now();
+                    std::hint::black_box(render(scene, w, h, SphereMode::Tessellated));
+                    start.elapsed().as_secs_f64() * 1e3
+                })
+                .collect();
+            let view = View::new(scene, w, h);
+            (
+                Timing::from_samples(samples).median_ms,
+                draw_objects(scene, &view).iter().map(|o| o.mesh.triangle_count()).sum(),
+            )
+        }
+    }
+}
+
+/// Measures one configuration against `truth`.
+fn measure_one(
+    setup: &mut Setup<'_>,
+    scene: &Scene,
+    method: Method,
+    level: Option<u32>,
+    truth: &crate::render::cpu::Frame,
+) -> (Point, Vec<[u8; 4]>) {
+    let configured = configure(scene, method, level);
+    let (w, h) = setup.size;
+    let frame = render(&configured, w, h, SphereMode::Tessellated);
+    let error = measure(&frame, truth);
+    let (median_ms, triangles) = time_ms(setup, &configured);
+    let view = View::new(&configured, w, h);
+    let drawn_level = if configured.objects.is_empty() {
+        0
+    } else {
+        tessellation_level(&configured, 0, &view)
+    };
+    let point = Point {
+        method,
+        auto: level.is_none(),
+        level: drawn_level,
+        triangles,
+        median_ms,
+        error,
+    };
+    (point, frame.pixels)
+}
+
+/// Measures every method of `scene`: the fixed levels from coarse to the finest that still
+/// changes the picture, and the auto choice. `progress` gets the share done, in [0, 1].
+pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnMut(f32)) -> Vec<Point> {
+    let methods = methods(scene);
+    let (w, h) = setup.size;
+    let mut points = Vec::new();
+    for (k, method) in methods.iter().enumerate() {
+        let truth_scene = Scene {
+            model: method.model,
+            ..scene.clone()
+        };
+        let truth = ground_truth(&truth_scene, w, h);
+        let mut previous: Option<Vec<[u8; 4]>> = None;
+        for &level in &LEVELS {
+            let (point, pixels) = measure_one(&mut setup, scene, *method, Some(level), &truth);
+            points.push(point);
+            if previous.as_ref() == Some(&pixels) {
+                break;
+            }
+            previous = Some(pixels);
+        }
+        points.push(measure_one(&mut setup, scene, *method, None, &truth).0);
+        progress((k + 1) as f32 / methods.len() as f32);
+    }
+    points
+}
+
+/// Points no other point beats in both cost (median ms) and error (RMSE), per model.
+#[must_use]
+pub fn pareto_front(points: &[Point]) -> Vec<&Point> {
+    let mut front: Vec<&Point> = points
+        .iter()
+        .filter(|p| {
+            !points.iter().any(|q| {
+                q.method.model == p.method.model
+                    && q.median_ms <= p.median_ms
+                    && q.error.rmse <= p.error.rmse
+                    && (q.median_ms < p.median_ms || q.error.rmse < p.error.rmse)
+            })
+        })
+        .collect();
+    front.sort_by(|a, b| a.median_ms.total_cmp(&b.median_ms));
+    front
+}
+
+/// The CSV of every point, one row each.
+#[must_use]
+pub fn to_csv(points: &[Point], spheres: bool) -> String {
+    let mut out = String::from(
+        "method,model,shading,normals,level,triangles,median_ms,rmse,max,silhouette_rmse,silhouette_max,peak,pixels\n",
+    );
+    for p in points {
+        let level = if p.auto {
+            format!("auto ({})", p.level)
+        } else {
+            p.level.to_string()
+        };
+        out.push_str(&format!(
+            "{},{:?},{:?},{:?},{},{},{:.4},{:.4},{},{:.4},{},{:.3},{}\n",
+            p.method.label(spheres),
+            p.method.model,
+            p.method.shading,
+            p.method.normals,
+            level,
+            p.triangles,
+            p.median_ms,
+            p.error.rmse,
+            p.error.max,
+            p.error.silhouette_rmse,
+            p.error.silhouette_max,
+            p.error.peak,
+            p.error.pixels
+        ));
+    }
+    out
+}
+
+/// A line-and-point series of the chart.
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// (x, y) points, drawn joined in order.
+    pub points: Vec<(f64, f64)>,
+    /// Colour index into the palette.
+    pub color: usize,
+    /// Drawn as large hollow markers instead of a line (highlights).
+    pub highlight: bool,
+}
+
+/// Draws `series` on log-log axes into an RGB image of `size`.
+pub fn draw_log_chart(
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    series: &[Series],
+    size: (u32, u32),
+) -> Result<image::RgbImage, String> {
+    font::ensure_registered();
+    let (w, h) = size;
+    let mut buffer = vec![255u8; (w * h * 3) as usize];
+    let all: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+        .collect();
+    let (x0, x1) = all
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
+    let (y0, y1) = all
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+    if all.is_empty() {
+        return Err("nothing to chart".to_owned());
+    }
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, (font::FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((x0 / 1.3..x1 * 1.3).log_scale(), (y0 / 1.5..y1 * 1.5).log_scale())
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .label_style((font::FAMILY, 14))
+            .axis_desc_style((font::FAMILY, 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for s in series {
+            let color = Palette99::pick(s.color).to_rgba();
+            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| *x > 0.0 && *y > 0.0).collect();
+            let drawn = if s.highlight {
+                chart.draw_series(
+                    pts.iter()
+                        .map(|&p| Circle::new(p, 9, ShapeStyle::from(&RED).stroke_width(3))),
+                )
+            } else {
+                chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)).point_size(3))
+            }
+            .map_err(|e| e.to_string())?;
+            let legend_color = if s.highlight { RED.to_rgba() } else { color };
+            drawn
+                .label(&s.label)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], legend_color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((font::FAMILY, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| "chart buffer size".to_owned())
+}
+
+/// Error (RMSE + 0.01, so that exact points show on a log axis) against median ms.
+fn error_axis(p: &Point) -> (f64, f64) {
+    (p.median_ms, p.error.rmse + 0.01)
+}
+
+/// Chart 1: error against cost for every method, the Pareto front, and the auto choice.
+pub fn methods_chart(
+    title: &str,
+    points: &[Point],
+    spheres: bool,
+    size: (u32, u32),
+) -> Result<image::RgbImage, String> {
+    let mut series = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    for p in points.iter().filter(|p| !p.auto) {
+        let label = p.method.label(spheres);
+        if !labels.contains(&label) {
+            labels.push(label);
+        }
+    }
+    for (k, label) in labels.iter().enumerate() {
+        let pts = points
+            .iter()
+            .filter(|p| !p.auto && &p.method.label(spheres) == label)
+            .map(error_axis)
+            .collect();
+        series.push(Series {
+            label: label.clone(),
+            points: pts,
+            color: k,
+            highlight: false,
+        });
+    }
+    for (k, model) in [Model::Phong, Model::Blinn].into_iter().enumerate() {
+        let front: Vec<(f64, f64)> = pareto_front(points)
+            .into_iter()
+            .filter(|p| p.method.model == model)
+            .map(error_axis)
+            .collect();
+        series.push(Series {
+            label: format!("Pareto front, {model:?}"),
+            points: front,
+            color: 97 + k,
+            highlight: false,
+        });
+    }
+    let auto = points.iter().filter(|p| p.auto).map(error_axis).collect();
+    series.push(Series {
+        label: "auto level of detail".to_owned(),
+        points: auto,
+        color: 0,
+        highlight: true,
+    });
+    draw_log_chart(
+        title,
+        ("median ms per frame", "RMSE + 0.01 (1/255 steps)"),
+        &series,
+        size,
+    )
+}

@@ -1,0 +1,209 @@
+//! Comparison grids: one render per combination of parameter values, captioned, in one image.
+
+use plotters::prelude::*;
+
+use super::font;
+use crate::scene::{self, Scene};
+
+/// One `--vary KEY=V1,V2,...`: a path into the scene format and the values it takes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vary {
+    /// Path such as `objects[0].material.shininess`.
+    pub key: String,
+    /// The values as written (TOML values; bare words are strings).
+    pub values: Vec<String>,
+}
+
+impl std::str::FromStr for Vary {
+    type Err = String;
+
+    /// Parses `KEY=V1,V2,...`; commas inside brackets belong to a value (`[1,0,0],[1,0.5,0]`).
+    fn from_str(text: &str) -> Result<Self, String> {
+        let (key, list) = text
+            .split_once('=')
+            .ok_or_else(|| format!("expected KEY=V1,V2,..., got \"{text}\""))?;
+        let mut values = Vec::new();
+        let (mut depth, mut current) = (0i32, String::new());
+        for c in list.chars() {
+            match c {
+                '[' => depth += 1,
+                ']' => depth -= 1,
+                ',' if depth == 0 => {
+                    values.push(std::mem::take(&mut current).trim().to_owned());
+                    continue;
+                }
+                _ => {}
+            }
+            current.push(c);
+        }
+        values.push(current.trim().to_owned());
+        if key.trim().is_empty() || values.iter().any(String::is_empty) {
+            return Err(format!("expected KEY=V1,V2,... with no empty parts, got \"{text}\""));
+        }
+        Ok(Self {
+            key: key.trim().to_owned(),
+            values,
+        })
+    }
+}
+
+/// The value text as TOML: numbers, arrays and booleans as written, anything else as a string.
+fn toml_value(text: &str) -> toml::Value {
+    toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(text.to_owned()))
+}
+
+/// `scene` with the field at `key` set to `value`, validated like a scene file.
+pub fn with_value(scene: &Scene, key: &str, value: &str) -> Result<Scene, String> {
+    let mut root = toml::Value::try_from(scene).map_err(|e| e.to_string())?;
+    let mut node = &mut root;
+    let parts: Vec<&str> = key.split('.').collect();
+    for (n, part) in parts.iter().enumerate() {
+        let (name, index) = match part.split_once('[') {
+            Some((name, rest)) => {
+                let i: usize = rest
+                    .trim_end_matches(']')
+                    .parse()
+                    .map_err(|_| format!("{key}: bad index in \"{part}\""))?;
+                (name, Some(i))
+            }
+            None => (*part, None),
+        };
+        let table = node
+            .as_table_mut()
+            .ok_or_else(|| format!("{key}: \"{name}\" is not inside a table"))?;
+        if n + 1 == parts.len() && index.is_none() {
+            table.insert(name.to_owned(), toml_value(value));
+            break;
+        }
+        let child = table
+            .entry(name.to_owned())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        node = match index {
+            Some(i) => {
+                let len = child.as_array().map_or(0, Vec::len);
+                child
+                    .as_array_mut()
+                    .and_then(|a| a.get_mut(i))
+                    .ok_or_else(|| format!("{key}: {name}[{i}] does not exist (the scene has {len})"))?
+            }
+            None => child,
+        };
+    }
+    let text = toml::to_string(&root).map_err(|e| e.to_string())?;
+    scene::parse(&text, &format!("--vary {key}={value}")).map_err(|e| e.to_string())
+}
+
+/// How a key is captioned: the lecture's symbol where it has one.
+fn symbol(key: &str) -> String {
+    let last = key.rsplit('.').next().unwrap_or(key);
+    match last {
+        "shininess" => "α".to_owned(),
+        "halfway_exponent" => "β".to_owned(),
+        "attenuation" => "a, b, c".to_owned(),
+        "global_ambient" => "A".to_owned(),
+        _ => last.to_owned(),
+    }
+}
+
+/// One cell's caption, e.g. `α = 32, model = blinn`.
+fn caption(varies: &[&Vary], values: &[&str]) -> String {
+    varies
+        .iter()
+        .zip(values)
+        .map(|(v, value)| format!("{} = {value}", symbol(&v.key)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The fixed parameters of the title line: the scene-wide settings not varied.
+fn title(scene: &Scene, name: &str, varies: &[Vary]) -> String {
+    let settings = [
+        ("model", format!("{:?}", scene.model)),
+        ("shading", format!("{:?} shading", scene.shading)),
+        ("convention", format!("{:?} convention", scene.convention)),
+        ("viewer", format!("{:?} viewer", scene.viewer)),
+    ];
+    let fixed: Vec<String> = settings
+        .into_iter()
+        .filter(|(key, _)| varies.iter().all(|v| v.key != *key))
+        .map(|(_, text)| text)
+        .collect();
+    format!("{name}: {}", fixed.join(", "))
+}
+
+/// Every scene of the grid, row by row, with its caption: the first `Vary` runs along columns,
+/// the second (if any) along rows.
+pub fn cells(scene: &Scene, varies: &[Vary]) -> Result<(usize, Vec<(Scene, String)>), String> {
+    let (columns, rows) = match varies {
+        [a] => (a, None),
+        [a, b] => (a, Some(b)),
+        _ => return Err("give one or two --vary options".to_owned()),
+    };
+    let row_values: Vec<Option<&String>> = rows.map_or(vec![None], |r| r.values.iter().map(Some).collect());
+    let mut out = Vec::new();
+    for row in &row_values {
+        for column in &columns.values {
+            let mut cell = with_value(scene, &columns.key, column)?;
+            let mut applied = vec![columns];
+            let mut values = vec![column.as_str()];
+            if let (Some(r), Some(value)) = (rows, row) {
+                cell = with_value(&cell, &r.key, value)?;
+                applied.push(r);
+                values.push(value.as_str());
+            }
+            out.push((cell, caption(&applied, &values)));
+        }
+    }
+    Ok((columns.values.len(), out))
+}
+
+/// Height of the title line and of each caption, in pixels.
+const TITLE_HEIGHT: u32 = 30;
+const CAPTION_HEIGHT: u32 = 24;
+
+/// Lays out the rendered `images` (row by row, `columns` wide) with their captions and a title.
+pub fn grid_image(
+    images: &[image::RgbaImage],
+    captions: &[String],
+    columns: usize,
+    heading: &str,
+) -> Result<image::RgbImage, String> {
+    font::ensure_registered();
+    let (cw, ch) = images.first().map(image::RgbaImage::dimensions).ok_or("no cells")?;
+    let rows = images.len().div_ceil(columns);
+    let (w, h) = (cw * columns as u32, TITLE_HEIGHT + rows as u32 * (ch + CAPTION_HEIGHT));
+    let mut canvas = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    for (k, cell) in images.iter().enumerate() {
+        let (x0, y0) = (
+            (k % columns) as u32 * cw,
+            TITLE_HEIGHT + (k / columns) as u32 * (ch + CAPTION_HEIGHT),
+        );
+        for (x, y, p) in cell.enumerate_pixels() {
+            canvas.put_pixel(x0 + x, y0 + y, image::Rgb([p.0[0], p.0[1], p.0[2]]));
+        }
+    }
+    {
+        let backend = BitMapBackend::with_buffer(canvas.as_mut(), (w, h));
+        let root = backend.into_drawing_area();
+        let text = |size: f64| TextStyle::from((font::FAMILY, size).into_font()).color(&BLACK);
+        root.draw_text(heading, &text(16.0), (8, 7))
+            .map_err(|e| e.to_string())?;
+        for (k, caption) in captions.iter().enumerate() {
+            let x = (k % columns) as i32 * cw as i32 + 6;
+            let y = (TITLE_HEIGHT + (k / columns) as u32 * (ch + CAPTION_HEIGHT) + ch + 3) as i32;
+            root.draw_text(caption, &text(16.0), (x, y))
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(canvas)
+}
+
+/// The heading for a grid of `scene` named `name` under `varies`.
+#[must_use]
+pub fn heading(scene: &Scene, name: &str, varies: &[Vary]) -> String {
+    title(scene, name, varies)
+}

@@ -1,0 +1,88 @@
+//! The error of a render against its ground truth, in units of one 8-bit step (1/255).
+
+use crate::render::cpu::Frame;
+
+/// Error figures of one render.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct ErrorStats {
+    /// Root mean square difference per channel over interior object pixels.
+    pub rmse: f64,
+    /// Largest difference in any channel over interior object pixels.
+    pub max: u8,
+    /// RMSE over silhouette pixels.
+    pub silhouette_rmse: f64,
+    /// Largest difference over silhouette pixels.
+    pub silhouette_max: u8,
+    /// Largest difference, over objects, between the brightest pixel of the truth and of the render.
+    pub peak: f64,
+    /// Interior object pixels measured.
+    pub pixels: usize,
+    /// Silhouette pixels measured.
+    pub silhouette_pixels: usize,
+}
+
+/// Whether pixel (x, y) of `truth` is on a silhouette: its 3×3 neighbourhood holds more than one
+/// object id (background included), or the render covers it differently.
+fn is_silhouette(truth: &Frame, test: &Frame, x: u32, y: u32) -> bool {
+    let (w, h) = (truth.width as i64, truth.height as i64);
+    let at = |x: i64, y: i64| (y * w + x) as usize;
+    let id = truth.objects[at(x.into(), y.into())];
+    if test.objects[at(x.into(), y.into())] != id {
+        return true;
+    }
+    (-1..=1).any(|dy| {
+        (-1..=1).any(|dx| {
+            let (nx, ny) = (i64::from(x) + dx, i64::from(y) + dy);
+            nx < 0 || ny < 0 || nx >= w || ny >= h || truth.objects[at(nx, ny)] != id
+        })
+    })
+}
+
+fn brightness(p: [u8; 4]) -> f64 {
+    (f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])) / 3.0
+}
+
+/// Measures `test` against `truth` (same size).
+#[must_use]
+pub fn measure(test: &Frame, truth: &Frame) -> ErrorStats {
+    let mut stats = ErrorStats::default();
+    let (mut sum, mut silhouette_sum) = (0.0f64, 0.0f64);
+    let mut peaks: std::collections::HashMap<u32, (f64, f64)> = std::collections::HashMap::new();
+    for y in 0..truth.height {
+        for x in 0..truth.width {
+            let i = (y * truth.width + x) as usize;
+            let id = truth.objects[i];
+            let (a, b) = (test.pixels[i], truth.pixels[i]);
+            if id != Frame::BACKGROUND {
+                let peak = peaks.entry(id).or_default();
+                peak.1 = peak.1.max(brightness(b));
+            }
+            if test.objects[i] != Frame::BACKGROUND {
+                let peak = peaks.entry(test.objects[i]).or_default();
+                peak.0 = peak.0.max(brightness(a));
+            }
+            if id == Frame::BACKGROUND && test.objects[i] == Frame::BACKGROUND {
+                continue;
+            }
+            let d = [0, 1, 2].map(|k| a[k].abs_diff(b[k]));
+            let squares: f64 = d.iter().map(|&e| f64::from(e) * f64::from(e)).sum();
+            let worst = d.into_iter().max().unwrap_or(0);
+            if is_silhouette(truth, test, x, y) {
+                silhouette_sum += squares;
+                stats.silhouette_pixels += 1;
+                stats.silhouette_max = stats.silhouette_max.max(worst);
+            } else {
+                sum += squares;
+                stats.pixels += 1;
+                stats.max = stats.max.max(worst);
+            }
+        }
+    }
+    stats.rmse = (sum / (3 * stats.pixels.max(1)) as f64).sqrt();
+    stats.silhouette_rmse = (silhouette_sum / (3 * stats.silhouette_pixels.max(1)) as f64).sqrt();
+    stats.peak = peaks
+        .values()
+        .map(|(test, truth)| (test - truth).abs())
+        .fold(0.0, f64::max);
+    stats
+}

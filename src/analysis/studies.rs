@@ -1,0 +1,263 @@
+//! The studies behind charts 2 to 4: matching β to α, the sphere's normal methods, and
+//! Gouraud shading missing the highlight. Each returns the chart and its CSV.
+
+use glam::Vec3;
+
+use super::chart::{LEVELS, Series, draw_log_chart};
+use super::{ground_truth, measure};
+use crate::geometry::{SphereNormals, sphere, sphere_derivatives};
+use crate::render::cpu::{SphereMode, render};
+use crate::scene::{LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Tessellation, ViewerMode};
+use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer, shade};
+
+/// α values of the β study.
+const ALPHAS: [f32; 10] = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0];
+
+/// Specular-only samples of the unit sphere seen along +z: one normal per pixel of a grid.
+fn sphere_normals(resolution: u32) -> Vec<Vec3> {
+    let mut out = Vec::new();
+    for j in 0..resolution {
+        for i in 0..resolution {
+            let x = 2.0 * (i as f32 + 0.5) / resolution as f32 - 1.0;
+            let y = 2.0 * (j as f32 + 0.5) / resolution as f32 - 1.0;
+            let r2 = x * x + y * y;
+            if r2 < 1.0 {
+                out.push(Vec3::new(x, y, (1.0 - r2).sqrt()));
+            }
+        }
+    }
+    out
+}
+
+/// The specular image (k_s = I_s = 1, no other term) under `model` with exponent `e`.
+fn specular_image(normals: &[Vec3], light: Vec3, model: Model, e: f32) -> Vec<f32> {
+    let lights = [Light {
+        kind: LightKind::Directional(light),
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ONE,
+        attenuation: Vec3::X,
+    }];
+    let lighting = Lighting {
+        model,
+        convention: Convention::Lecture,
+        viewer: Viewer::Infinite(Vec3::Z),
+        global_ambient: Vec3::ZERO,
+        lights: &lights,
+    };
+    let material = Material {
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ONE,
+        emission: Vec3::ZERO,
+        shininess: e,
+        halfway_exponent: e,
+    };
+    normals.iter().map(|&n| shade(&lighting, &material, n, n).x).collect()
+}
+
+fn rmse(a: &[f32], b: &[f32]) -> f64 {
+    let sum: f64 = a.iter().zip(b).map(|(x, y)| f64::from(x - y).powi(2)).sum();
+    (sum / a.len().max(1) as f64).sqrt()
+}
+
+/// The β minimizing the RMSE between Blinn(β) and Phong(α), by golden-section search on log β.
+fn best_beta(normals: &[Vec3], light: Vec3, alpha: f32) -> (f32, f64) {
+    let phong = specular_image(normals, light, Model::Phong, alpha);
+    let cost = |log_beta: f32| rmse(&specular_image(normals, light, Model::Blinn, log_beta.exp()), &phong);
+    let (mut lo, mut hi) = ((0.5 * alpha).ln(), (16.0 * alpha).ln());
+    let ratio = 0.618_034_f32;
+    for _ in 0..40 {
+        let (a, b) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+        if cost(a) < cost(b) { hi = b } else { lo = a }
+    }
+    let beta = (0.5 * (lo + hi)).exp();
+    (beta, cost(beta.ln()))
+}
+
+/// Chart 2: best-matching β against α, for a light near the eye and a light far to the side.
+pub fn beta_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), String> {
+    let normals = sphere_normals(96);
+    let configurations = [
+        (
+            "light 20° from the eye",
+            Vec3::new(20f32.to_radians().sin(), 0.0, 20f32.to_radians().cos()),
+        ),
+        (
+            "light 75° from the eye",
+            Vec3::new(0.0, 75f32.to_radians().sin(), 75f32.to_radians().cos()),
+        ),
+        (
+            "light 140° from the eye (grazing)",
+            Vec3::new(140f32.to_radians().sin(), 0.0, 140f32.to_radians().cos()),
+        ),
+    ];
+    let mut csv = String::from("configuration,alpha,best_beta,beta_over_alpha,rmse\n");
+    let mut series = Vec::new();
+    for (k, (label, light)) in configurations.iter().enumerate() {
+        let mut points = Vec::new();
+        for &alpha in &ALPHAS {
+            let (beta, error) = best_beta(&normals, *light, alpha);
+            csv.push_str(&format!("{label},{alpha},{beta:.3},{:.3},{error:.5}\n", beta / alpha));
+            points.push((f64::from(alpha), f64::from(beta)));
+        }
+        series.push(Series {
+            label: (*label).to_owned(),
+            points,
+            color: k,
+            highlight: false,
+        });
+    }
+    let rule = ALPHAS.iter().map(|&a| (f64::from(a), 4.0 * f64::from(a))).collect();
+    series.push(Series {
+        label: "β = 4α".to_owned(),
+        points: rule,
+        color: 98,
+        highlight: false,
+    });
+    let chart = draw_log_chart(
+        "β whose Blinn image best matches Phong's α (specular only, unit sphere)",
+        ("α", "best β"),
+        &series,
+        size,
+    )?;
+    Ok((chart, csv))
+}
+
+/// Largest angle (radians) between mesh normals and the exact normal p, and the mean.
+fn normal_errors(bands: u32, method: SphereNormals) -> (usize, f64, f64) {
+    let mesh = sphere(bands, method);
+    let angles: Vec<f64> = mesh
+        .positions
+        .iter()
+        .zip(&mesh.normals)
+        .map(|(p, n)| f64::from(p.normalize().cross(*n).length().atan2(p.normalize().dot(*n))))
+        .collect();
+    let max = angles.iter().copied().fold(0.0, f64::max);
+    (
+        mesh.triangle_count(),
+        max,
+        angles.iter().sum::<f64>() / angles.len().max(1) as f64,
+    )
+}
+
+/// Chart 3: angular error of each normal method against triangles, including the raw cross
+/// product at the poles (zero, so no direction: shown as 90°).
+pub fn normals_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), String> {
+    let mut csv = String::from("method,bands,triangles,max_error_rad,mean_error_rad\n");
+    let mut series = Vec::new();
+    let methods = [
+        ("gradient n = p", SphereNormals::Gradient),
+        ("parametric ∂p/∂u × ∂p/∂v, limit at poles", SphereNormals::Parametric),
+        ("averaged faces", SphereNormals::Averaged),
+        ("face (flat)", SphereNormals::Face),
+    ];
+    for (k, (label, method)) in methods.iter().enumerate() {
+        let mut points = Vec::new();
+        for &bands in &LEVELS {
+            let (triangles, max, mean) = normal_errors(bands, *method);
+            csv.push_str(&format!("{label},{bands},{triangles},{max:.3e},{mean:.3e}\n"));
+            points.push((triangles as f64, max + 1e-7));
+        }
+        series.push(Series {
+            label: format!("{label} (max)"),
+            points,
+            color: k,
+            highlight: false,
+        });
+    }
+    let mut raw = Vec::new();
+    for &bands in &LEVELS {
+        let pole = sphere_derivatives(std::f64::consts::FRAC_PI_2, 0.0);
+        let defined = pole
+            .dv
+            .cross(pole.du)
+            .try_normalize()
+            .is_some_and(|n| n.dot(Vec3::Y) > 0.999);
+        let error = if defined { 0.0 } else { std::f64::consts::FRAC_PI_2 };
+        csv.push_str(&format!(
+            "raw cross product at the poles,{bands},{},{error:.3e},\n",
+            4 * bands * bands - 4 * bands
+        ));
+        raw.push(((4 * bands * bands - 4 * bands) as f64, error + 1e-7));
+    }
+    series.push(Series {
+        label: "raw cross product at the poles (undefined)".to_owned(),
+        points: raw,
+        color: 5,
+        highlight: false,
+    });
+    let chart = draw_log_chart(
+        "Sphere normals: angular error against triangles",
+        ("triangles", "max angle error + 1e-7 (rad)"),
+        &series,
+        size,
+    )?;
+    Ok((chart, csv))
+}
+
+/// A lit sphere for the Gouraud study: Phong, one point light, white highlight on red.
+fn gouraud_scene(alpha: f32, shading: ShadingFrequency, level: u32) -> Scene {
+    let mut scene = Scene {
+        model: Model::Phong,
+        shading,
+        viewer: ViewerMode::Local,
+        ..Scene::default()
+    };
+    scene.camera.eye = Vec3::new(0.0, 0.0, 4.0);
+    scene.lights = vec![LightSpec::point(Vec3::new(2.0, 3.0, 4.0))];
+    scene.objects = vec![ObjectSpec {
+        tessellation: Tessellation::Level(i64::from(level)),
+        material: MaterialSpec {
+            ambient: Some(Vec3::new(0.2, 0.05, 0.05)),
+            diffuse: Some(Vec3::new(0.7, 0.15, 0.15)),
+            specular: Some(Vec3::splat(0.8)),
+            shininess: Some(alpha),
+            ..MaterialSpec::default()
+        },
+        ..ObjectSpec::default()
+    }];
+    scene
+}
+
+/// Chart 4: the highlight-peak error of per-vertex shading against tessellation, for several α
+/// (per-fragment at the largest α for reference).
+pub fn gouraud_chart(render_size: (u32, u32), size: (u32, u32)) -> Result<(image::RgbImage, String), String> {
+    let (w, h) = render_size;
+    let mut csv = String::from("alpha,shading,level,triangles,peak_error,rmse\n");
+    let mut series = Vec::new();
+    let cases = [
+        (8.0, ShadingFrequency::Vertex),
+        (32.0, ShadingFrequency::Vertex),
+        (128.0, ShadingFrequency::Vertex),
+        (512.0, ShadingFrequency::Vertex),
+        (512.0, ShadingFrequency::Fragment),
+    ];
+    for (k, (alpha, shading)) in cases.into_iter().enumerate() {
+        let truth = ground_truth(&gouraud_scene(alpha, shading, 8), w, h);
+        let mut points = Vec::new();
+        for &level in &LEVELS {
+            let scene = gouraud_scene(alpha, shading, level);
+            let error = measure(&render(&scene, w, h, SphereMode::Tessellated), &truth);
+            let triangles = 4 * level * level - 4 * level;
+            csv.push_str(&format!(
+                "{alpha},{shading:?},{level},{triangles},{:.2},{:.3}\n",
+                error.peak, error.rmse
+            ));
+            points.push((f64::from(triangles), error.peak + 0.1));
+        }
+        series.push(Series {
+            label: format!("α = {alpha}, per {shading:?}").to_lowercase(),
+            points,
+            color: k,
+            highlight: false,
+        });
+    }
+    let chart = draw_log_chart(
+        "Gouraud misses the highlight: peak error against tessellation",
+        ("triangles", "highlight-peak error + 0.1 (1/255 steps)"),
+        &series,
+        size,
+    )?;
+    Ok((chart, csv))
+}

@@ -1,0 +1,106 @@
+//! Ground truth: what an exact renderer would show, per pixel.
+//!
+//! Spheres: the CPU ray-cast with exact normals. Teapots: the Bezier patches themselves, by
+//! ray/patch intersection: a fine tessellation gives each pixel its patch and a starting (u, v),
+//! then Newton's method solves p(u, v) = o + t d on that patch, and the pixel is shaded with the
+//! exact normal from the partials. Where Newton does not converge (grazing silhouette pixels)
+//! the tessellated value stays; those pixels are silhouettes and are reported apart.
+
+use glam::{Vec2, Vec3};
+
+use crate::geometry::{TEAPOT_PATCH_COUNT, parametric_normal, teapot, teapot_patches};
+use crate::render::cpu::{Frame, SphereMode, rasterize_attribute, render};
+use crate::render::{View, to_rgba8};
+use crate::scene::{Scene, Shape, Tessellation};
+use crate::shading::{clamp_color, shade};
+
+/// Level of the tessellation that seeds the patch intersection.
+const SEED_LEVEL: u32 = 32;
+
+/// The ground-truth frame of `scene` at `width` × `height`.
+#[must_use]
+pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
+    let mut seeded = scene.clone();
+    for object in &mut seeded.objects {
+        if object.shape == Shape::Teapot {
+            object.tessellation = Tessellation::Level(i64::from(SEED_LEVEL));
+        }
+    }
+    let mut frame = render(&seeded, width, height, SphereMode::Exact);
+    let view = View::new(scene, width, height);
+    let lights = scene.lights();
+    let lighting = scene.lighting(&lights);
+    let patches = teapot_patches();
+    let object_mesh = teapot(SEED_LEVEL);
+    let per_patch = ((SEED_LEVEL + 1) * (SEED_LEVEL + 1)) as usize;
+    let attributes: Vec<Vec3> = (0..object_mesh.positions.len())
+        .map(|i| {
+            let (patch, k) = (i / per_patch, (i % per_patch) as u32);
+            let (row, col) = (k / (SEED_LEVEL + 1), k % (SEED_LEVEL + 1));
+            Vec3::new(
+                col as f32 / SEED_LEVEL as f32,
+                row as f32 / SEED_LEVEL as f32,
+                patch as f32,
+            )
+        })
+        .collect();
+    for (index, object) in scene.objects.iter().enumerate() {
+        if object.shape != Shape::Teapot {
+            continue;
+        }
+        let transform = object.transform();
+        let world_from_object = transform.world_from_object();
+        let object_from_world = world_from_object.inverse();
+        let normal_matrix = transform.normal_matrix();
+        let material = object.material();
+        let seeds = rasterize_attribute(&view, &object_mesh.transformed(&transform), &attributes);
+        for y in 0..height {
+            for x in 0..width {
+                let i = (y * width + x) as usize;
+                let (Some(seed), true) = (seeds[i], frame.objects[i] == index as u32) else {
+                    continue;
+                };
+                let patch = (seed.z.round() as usize).min(TEAPOT_PATCH_COUNT - 1);
+                let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
+                let o = object_from_world.transform_point3(origin);
+                let d = object_from_world.transform_vector3(direction);
+                let Some((u, v)) = intersect_patch(&patches[patch], o, d, Vec2::new(seed.x, seed.y)) else {
+                    continue;
+                };
+                let derivatives = patches[patch].evaluate(u, v);
+                let inward = Vec2::new(if u >= 1.0 { -1.0 } else { 1.0 }, if v >= 1.0 { -1.0 } else { 1.0 });
+                let Some(n) = parametric_normal(&derivatives, inward) else {
+                    continue;
+                };
+                let position = world_from_object.transform_point3(derivatives.p);
+                let color = clamp_color(shade(&lighting, &material, position, normal_matrix * n));
+                frame.pixels[i] = to_rgba8(color);
+            }
+        }
+    }
+    frame
+}
+
+/// Newton's method on p(u, v) − (o + t d) = 0 from `start`; the (u, v) of the hit, if it converges
+/// inside the patch.
+fn intersect_patch(patch: &crate::geometry::BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<(f32, f32)> {
+    let (mut u, mut v) = (start.x, start.y);
+    let mut t = (patch.evaluate(u, v).p - o).dot(d) / d.length_squared();
+    for _ in 0..12 {
+        let s = patch.evaluate(u, v);
+        let f = s.p - (o + t * d);
+        if f.length() < 1e-6 {
+            return Some((u, v));
+        }
+        let jacobian = glam::Mat3::from_cols(s.du, s.dv, -d);
+        if jacobian.determinant().abs() < 1e-12 {
+            return None;
+        }
+        let step = jacobian.inverse() * (-f);
+        u = (u + step.x).clamp(0.0, 1.0);
+        v = (v + step.y).clamp(0.0, 1.0);
+        t += step.z;
+    }
+    let f = patch.evaluate(u, v).p - (o + t * d);
+    (f.length() < 1e-5).then_some((u, v))
+}

@@ -1,0 +1,89 @@
+//! `chart`: speed against accuracy, measured on a scene and drawn with plotters.
+
+use std::path::PathBuf;
+
+use super::{Backend, open_gpu, parse_size, scene_or_default, write_png};
+use crate::analysis::chart::{Setup, measure_scene, methods_chart, to_csv};
+use crate::analysis::studies;
+use crate::scene::Shape;
+
+/// Which chart to draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ChartKind {
+    /// Error against cost for every method on the scene, Pareto front and auto choice marked.
+    Methods,
+    /// For α from 1 to 1000, the β whose Blinn image is closest to the Phong image.
+    Beta,
+    /// Angular error of the sphere's normal methods against triangle count.
+    Normals,
+    /// Gouraud's highlight-peak error against tessellation for several α.
+    Gouraud,
+}
+
+/// Arguments of `chart`.
+#[derive(Debug, clap::Args)]
+pub struct ChartArgs {
+    /// Scene file (default: the built-in scene); used by the methods chart.
+    pub scene: Option<PathBuf>,
+    /// Output PNG file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write every measured point as CSV here.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Which chart.
+    #[arg(long, value_enum, default_value = "methods")]
+    pub kind: ChartKind,
+    /// Size of the renders measured, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "480x360")]
+    pub size: (u32, u32),
+    /// Frames timed per configuration on the GPU.
+    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub frames: u32,
+    /// Renderer to time [default: gpu, falling back to cpu].
+    #[arg(long, value_enum)]
+    pub backend: Option<Backend>,
+}
+
+const CHART_SIZE: (u32, u32) = (960, 640);
+
+/// Measures and draws the chart; writes the PNG (and CSV) only when everything worked.
+pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
+    let (image, csv) = match args.kind {
+        ChartKind::Methods => {
+            let scene = scene_or_default(args.scene.as_deref())?;
+            let mut gpu = open_gpu(args.backend)?;
+            let backend = gpu
+                .as_ref()
+                .map_or_else(|| "CPU".to_owned(), |g| g.context.adapter.name.clone());
+            let setup = Setup {
+                size: args.size,
+                frames: args.frames as usize,
+                gpu: gpu.as_mut(),
+            };
+            let points = measure_scene(&scene, setup, |_| {});
+            let spheres = scene.objects.iter().any(|o| o.shape == Shape::Sphere);
+            let name = args
+                .scene
+                .as_ref()
+                .map_or_else(|| "built-in scene".to_owned(), |p| p.display().to_string());
+            let title = format!(
+                "{name}: error against cost ({}x{}, {backend})",
+                args.size.0, args.size.1
+            );
+            (
+                methods_chart(&title, &points, spheres, CHART_SIZE).map_err(anyhow::Error::msg)?,
+                to_csv(&points, spheres),
+            )
+        }
+        ChartKind::Beta => studies::beta_chart(CHART_SIZE).map_err(anyhow::Error::msg)?,
+        ChartKind::Normals => studies::normals_chart(CHART_SIZE).map_err(anyhow::Error::msg)?,
+        ChartKind::Gouraud => studies::gouraud_chart(args.size, CHART_SIZE).map_err(anyhow::Error::msg)?,
+    };
+    write_png(&image::DynamicImage::ImageRgb8(image).to_rgba8(), &args.output)?;
+    if let Some(path) = &args.csv {
+        crate::scene::write_atomically(path, csv.as_bytes())
+            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(format!("wrote {}", args.output.display()))
+}
