@@ -1,0 +1,213 @@
+//! Speed against accuracy: comparison grids, ground truth, error figures, the auto level of
+//! detail against its error bound and the measured Pareto front, and the failure gallery.
+
+use std::path::Path;
+
+use glam::Vec3;
+use shading_explorer::analysis::chart::{LEVELS, Setup, configure, measure_scene, methods};
+use shading_explorer::analysis::compare::{Vary, cells, with_value};
+use shading_explorer::analysis::{ground_truth, measure};
+use shading_explorer::render::cpu::{SphereMode, render};
+use shading_explorer::scene::{self, Scene, Tessellation};
+use shading_explorer::shading::Model;
+
+fn shipped(name: &str) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn vary_parses_values_with_brackets_and_sets_scene_fields() {
+    let vary: Vary = "lights[0].attenuation=[1,0,0],[1, 0.5, 0.25]".parse().expect("valid");
+    assert_eq!(vary.key, "lights[0].attenuation");
+    assert_eq!(vary.values, vec!["[1,0,0]", "[1, 0.5, 0.25]"]);
+    let scene = shipped("sphere.toml");
+    let changed = with_value(&scene, &vary.key, &vary.values[1]).expect("valid value");
+    assert_eq!(changed.lights[0].attenuation, Vec3::new(1.0, 0.5, 0.25));
+    let phong = with_value(&scene, "model", "blinn").expect("bare words are strings");
+    assert_eq!(phong.model, Model::Blinn);
+    let alpha = with_value(&scene, "objects[0].material.shininess", "128").expect("integer becomes a float");
+    assert_eq!(alpha.objects[0].material().shininess, 128.0);
+    assert!("shininess".parse::<Vary>().is_err());
+    assert!("a=1,,2".parse::<Vary>().is_err());
+}
+
+#[test]
+fn vary_errors_name_the_key() {
+    let scene = shipped("sphere.toml");
+    let e = with_value(&scene, "objects[0].material.shininess", "-5").expect_err("out of range");
+    assert!(
+        e.contains("objects[0].material.shininess") && e.contains("[0, 10000]"),
+        "{e}"
+    );
+    let e = with_value(&scene, "objects[0].material.shinyness", "5").expect_err("unknown key");
+    assert!(e.contains("shinyness"), "{e}");
+    let e = with_value(&scene, "objects[3].scale", "[1,1,1]").expect_err("no such object");
+    assert!(e.contains("objects[3] does not exist"), "{e}");
+    let e = with_value(&scene, "model", "gouraud").expect_err("bad variant");
+    assert!(e.contains("model") || e.contains("phong"), "{e}");
+}
+
+#[test]
+fn grid_cells_run_columns_then_rows_with_captions() {
+    let scene = shipped("sphere.toml");
+    let varies: Vec<Vary> = ["objects[0].material.shininess=8,64", "model=phong,blinn"]
+        .iter()
+        .map(|v| v.parse().expect("valid"))
+        .collect();
+    let (columns, cells) = cells(&scene, &varies).expect("valid");
+    assert_eq!(columns, 2);
+    let captions: Vec<&str> = cells.iter().map(|(_, c)| c.as_str()).collect();
+    assert_eq!(
+        captions,
+        [
+            "α = 8, model = phong",
+            "α = 64, model = phong",
+            "α = 8, model = blinn",
+            "α = 64, model = blinn"
+        ]
+    );
+    assert_eq!(cells[3].0.model, Model::Blinn);
+    assert_eq!(cells[3].0.objects[0].material().shininess, 64.0);
+}
+
+#[test]
+fn compare_command_writes_a_captioned_grid() {
+    let dir = std::env::temp_dir().join(format!("shading-explorer-compare-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("grid.png");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere.toml");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_shading-explorer"))
+        .arg("compare")
+        .arg(&scene)
+        .args([
+            "--vary",
+            "objects[0].material.shininess=4,32,256",
+            "--vary",
+            "model=phong,blinn",
+            "--size",
+            "120x90",
+            "--backend",
+            "cpu",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .expect("binary runs");
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let grid = image::open(&out).expect("a PNG").to_rgb8();
+    assert_eq!(
+        grid.dimensions(),
+        (3 * 120, 30 + 2 * (90 + 24)),
+        "3 columns, 2 rows, title and captions"
+    );
+    let caption_ink = (0..120)
+        .filter(|&x| (93..110).any(|y| grid.get_pixel(x, 30 + y).0[0] < 128))
+        .count();
+    assert!(
+        caption_ink > 10,
+        "the first caption is drawn ({caption_ink} dark columns)"
+    );
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_shading-explorer"))
+        .args([
+            "compare",
+            "--vary",
+            "objects[0].material.shininess=-1",
+            "--backend",
+            "cpu",
+            "-o",
+        ])
+        .arg(dir.join("bad.png"))
+        .output()
+        .expect("binary runs");
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("objects[0].material.shininess"));
+    assert!(!dir.join("bad.png").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn teapot_ground_truth_is_what_fine_tessellation_converges_to() {
+    let scene = shipped("teapot.toml");
+    let (w, h) = (200, 150);
+    let truth = ground_truth(&scene, w, h);
+    let at = |level: i64| {
+        let mut s = scene.clone();
+        s.objects[0].tessellation = Tessellation::Level(level);
+        measure(&render(&s, w, h, SphereMode::Tessellated), &truth)
+    };
+    let (coarse, fine) = (at(4), at(96));
+    assert!(
+        fine.pixels > 2500,
+        "the teapot covers the image: {} pixels",
+        fine.pixels
+    );
+    assert!(
+        fine.rmse < 0.6,
+        "level 96 within 0.6 steps RMS of the patches: {}",
+        fine.rmse
+    );
+    assert!(
+        coarse.rmse > 2.0 * fine.rmse,
+        "coarse {} vs fine {}",
+        coarse.rmse,
+        fine.rmse
+    );
+}
+
+#[test]
+fn auto_level_meets_its_error_bound_on_shipped_scenes() {
+    for (name, bound) in [
+        ("sphere.toml", 1.0),
+        ("teapot.toml", 1.0),
+        ("redbook-teapots.toml", 1.0),
+    ] {
+        let scene = shipped(name);
+        let (w, h) = if name.starts_with("redbook") {
+            (250, 300)
+        } else {
+            (320, 240)
+        };
+        let truth = ground_truth(&scene, w, h);
+        let error = measure(&render(&scene, w, h, SphereMode::Tessellated), &truth);
+        assert!(error.rmse <= bound, "{name}: auto RMSE {} > {bound} steps", error.rmse);
+    }
+}
+
+#[test]
+fn auto_level_sits_on_each_methods_measured_front() {
+    let scene = shipped("sphere.toml");
+    let points = measure_scene(
+        &scene,
+        Setup {
+            size: (200, 150),
+            frames: 1,
+            gpu: None,
+        },
+        |_| {},
+    );
+    assert_eq!(points.iter().filter(|p| p.auto).count(), methods(&scene).len());
+    for auto in points.iter().filter(|p| p.auto) {
+        for p in points.iter().filter(|p| !p.auto && p.method == auto.method) {
+            let cheaper = p.triangles < auto.triangles;
+            let better = p.error.rmse < auto.error.rmse - 0.05;
+            assert!(
+                !(cheaper && better),
+                "{:?}: level {} beats auto {} ({} vs {} RMSE)",
+                auto.method,
+                p.level,
+                auto.level,
+                p.error.rmse,
+                auto.error.rmse
+            );
+        }
+    }
+    assert!(LEVELS.contains(&8) && points.iter().any(|p| !p.auto && p.level == 8));
+    let fragment_auto = points
+        .iter()
+        .find(|p| p.auto && format!("{:?}", p.method.shading) == "Fragment")
+        .expect("measured");
+    assert!(fragment_auto.error.rmse < 1.0);
+    let configured = configure(&scene, fragment_auto.method, Some(4));
+    assert_eq!(configured.objects[0].tessellation, Tessellation::Level(4));
+}
