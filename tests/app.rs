@@ -91,3 +91,28 @@ fn choosing_a_preset_sets_the_material() {
     let objects = app.viewport.as_ref().expect("viewport").renderer().uploaded().2;
     assert!((objects[0].material.diffuse[0] - 0.61424).abs() < 1e-6, "uniform k_d");
 }
+
+#[test]
+fn gallery_case_loads_with_its_explanation() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.get_by_role_and_label(Role::ComboBox, "failure gallery").click();
+    harness.run();
+    harness.get_by_label("Gouraud at 8 bands, α = 200").click();
+    harness.run();
+    let app = harness.state();
+    assert_eq!(app.scene.shading, shading_explorer::scene::ShadingFrequency::Vertex);
+    assert!(app.explanation.starts_with("Gouraud at 8 bands"), "{}", app.explanation);
+    harness.get_by_label_contains("Gouraud at 8 bands with").hover();
+}
+
+#[test]
+fn compare_window_renders_a_grid() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.get_by_label("Compare parameters…").click();
+    harness.run();
+    harness.get_by_label("Render grid").click();
+    harness.run();
+    harness.get_by_role(Role::Image);
+}

@@ -2,12 +2,14 @@
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
 mod panel;
+mod studies;
 mod viewport;
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::scene::{self, Scene};
+pub use studies::{CompareWindow, GALLERY, SpeedWindow, explanation, gallery_scene};
 pub use viewport::Viewport;
 
 /// Key under which the scene is persisted (as scene-file TOML).
@@ -52,6 +54,12 @@ pub struct ExplorerApp {
     pub status: String,
     /// The GPU viewport, `None` without a wgpu render state.
     pub viewport: Option<Viewport>,
+    /// The comparison-grid window.
+    pub compare: CompareWindow,
+    /// The "Speed vs accuracy" window.
+    pub speed: SpeedWindow,
+    /// The one-line explanation of the gallery case on show, if any.
+    pub explanation: String,
     options: Options,
     frames: u64,
 }
@@ -93,6 +101,9 @@ impl ExplorerApp {
             screenshot_path: "screenshot.png".to_owned(),
             status,
             viewport,
+            compare: CompareWindow::default(),
+            speed: SpeedWindow::default(),
+            explanation: String::new(),
             options,
             frames: 0,
         }
@@ -100,6 +111,7 @@ impl ExplorerApp {
 
     /// Replaces the scene (after loading a file or a layout) and its home camera.
     pub fn set_scene(&mut self, scene: Scene) {
+        self.explanation.clear();
         self.home_camera = scene.camera;
         self.scene = scene;
         self.selected_object = 0;
@@ -162,6 +174,11 @@ impl eframe::App for ExplorerApp {
                 }
             }
         });
+        let ctx = ui.ctx().clone();
+        self.compare
+            .ui(&ctx, &self.scene, self.viewport.as_mut().map(Viewport::offscreen_mut));
+        let context = self.viewport.as_ref().map(Viewport::context);
+        self.speed.ui(&ctx, &self.scene, move || context);
         if let Some(path) = self.options.screenshot.clone()
             && self.frames == 4
         {

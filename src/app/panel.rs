@@ -17,6 +17,8 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         ui.colored_label(ui.visuals().warn_fg_color, &app.status);
     }
     ui.separator();
+    studies_ui(app, ui);
+    ui.separator();
     model_ui(&mut app.scene, ui);
     ui.separator();
     lights_ui(app, ui);
@@ -44,6 +46,41 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
             };
         }
         ui.text_edit_singleline(&mut app.screenshot_path);
+    });
+}
+
+fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        let mut chosen = None;
+        egui::ComboBox::from_label("failure gallery")
+            .selected_text("choose a case")
+            .show_ui(ui, |ui| {
+                for (i, (name, _)) in super::GALLERY.iter().enumerate() {
+                    if ui.selectable_label(false, *name).clicked() {
+                        chosen = Some(i);
+                    }
+                }
+            });
+        if let Some(i) = chosen {
+            match super::gallery_scene(i) {
+                Ok(scene) => {
+                    app.set_scene(scene);
+                    app.explanation = super::explanation(super::GALLERY[i].1).to_owned();
+                }
+                Err(e) => app.status = e,
+            }
+        }
+    });
+    if !app.explanation.is_empty() {
+        ui.label(egui::RichText::new(&app.explanation).italics());
+    }
+    ui.horizontal(|ui| {
+        if ui.button("Compare parameters…").clicked() {
+            app.compare.open = true;
+        }
+        if ui.button("Speed vs accuracy…").clicked() {
+            app.speed.open = true;
+        }
     });
 }
 

@@ -43,6 +43,17 @@ impl Viewport {
         self.offscreen.renderer()
     }
 
+    /// The offscreen renderer (the comparison window renders its cells with it).
+    pub fn offscreen_mut(&mut self) -> &mut Offscreen {
+        &mut self.offscreen
+    }
+
+    /// The device the viewport draws with, for work on other threads.
+    #[must_use]
+    pub fn context(&self) -> GpuContext {
+        self.offscreen.context.clone()
+    }
+
     /// Renders `scene` offscreen at the viewport's last size and reads it back.
     pub fn capture(&mut self, scene: &Scene) -> anyhow::Result<image::RgbaImage> {
         let [w, h] = self.drawn.as_ref().map_or([800, 600], |d| d.1);

@@ -51,6 +51,7 @@ pub enum GpuError {
 }
 
 /// A headless device and queue, with the adapter's description.
+#[derive(Clone)]
 pub struct GpuContext {
     /// The device.
     pub device: wgpu::Device,

@@ -1,0 +1,263 @@
+//! The app's analysis windows: the failure gallery, comparison grids and "Speed vs accuracy".
+//! They read the scene and call `analysis`; the measurement runs on its own thread.
+
+use std::sync::mpsc;
+
+use crate::analysis::chart::{Point, Setup, measure_scene, pareto_front};
+use crate::analysis::compare::{Vary, cells, grid_image, heading};
+use crate::render::gpu::{GpuContext, Offscreen};
+use crate::scene::{self, Scene, Shape};
+
+/// The failure gallery: name, scene text (its first line is `# why: ...`).
+pub const GALLERY: [(&str, &str); 9] = [
+    (
+        "Light behind the surface",
+        include_str!("../../scenes/gallery/light-behind.toml"),
+    ),
+    ("l = −v", include_str!("../../scenes/gallery/opposite-light-view.toml")),
+    ("Exponent 0", include_str!("../../scenes/gallery/exponent-zero.toml")),
+    (
+        "Exponent 10,000",
+        include_str!("../../scenes/gallery/exponent-10000.toml"),
+    ),
+    (
+        "Parametric normals at the poles",
+        include_str!("../../scenes/gallery/parametric-poles.toml"),
+    ),
+    (
+        "Teapot's collapsed patch points",
+        include_str!("../../scenes/gallery/teapot-collapsed-points.toml"),
+    ),
+    (
+        "Attenuation a = 0 near the light",
+        include_str!("../../scenes/gallery/attenuation-a0.toml"),
+    ),
+    (
+        "Gouraud at 8 bands, α = 200",
+        include_str!("../../scenes/gallery/gouraud-8-alpha200.toml"),
+    ),
+    (
+        "Non-uniform scale, plain matrix",
+        include_str!("../../scenes/gallery/nonuniform-scale.toml"),
+    ),
+];
+
+/// The one-line explanation of a gallery scene.
+#[must_use]
+pub fn explanation(text: &str) -> &str {
+    text.lines()
+        .next()
+        .and_then(|l| l.strip_prefix("# why: "))
+        .unwrap_or_default()
+}
+
+/// State of the comparison window.
+pub struct CompareWindow {
+    /// Whether it is open.
+    pub open: bool,
+    /// The `--vary` texts, one per line (one or two).
+    pub varies: String,
+    /// Where "Save" writes the grid.
+    pub path: String,
+    grid: Option<(image::RgbImage, egui::TextureHandle)>,
+    message: String,
+}
+
+impl Default for CompareWindow {
+    fn default() -> Self {
+        Self {
+            open: false,
+            varies: "objects[0].material.shininess=8,32,128\nmodel=phong,blinn".to_owned(),
+            path: "compare.png".to_owned(),
+            grid: None,
+            message: String::new(),
+        }
+    }
+}
+
+impl CompareWindow {
+    /// The window; `gpu` renders the cells.
+    pub fn ui(&mut self, ctx: &egui::Context, scene: &Scene, gpu: Option<&mut Offscreen>) {
+        let mut open = self.open;
+        egui::Window::new("Compare parameters")
+            .open(&mut open)
+            .default_width(700.0)
+            .show(ctx, |ui| {
+                ui.label("One KEY=V1,V2,... per line (a path into the scene format); the first runs along columns");
+                ui.text_edit_multiline(&mut self.varies);
+                ui.horizontal(|ui| {
+                    if ui.button("Render grid").clicked() {
+                        self.message = match self.render(ctx, scene, gpu) {
+                            Ok(()) => String::new(),
+                            Err(e) => e,
+                        };
+                    }
+                    ui.text_edit_singleline(&mut self.path);
+                    if ui.add_enabled(self.grid.is_some(), egui::Button::new("Save")).clicked()
+                        && let Some((grid, _)) = &self.grid
+                    {
+                        let rgba = image::DynamicImage::ImageRgb8(grid.clone()).to_rgba8();
+                        self.message = match crate::cli::write_png(&rgba, std::path::Path::new(&self.path)) {
+                            Ok(()) => format!("wrote {}", self.path),
+                            Err(e) => format!("{e:#}"),
+                        };
+                    }
+                });
+                if !self.message.is_empty() {
+                    ui.colored_label(ui.visuals().warn_fg_color, &self.message);
+                }
+                if let Some((_, texture)) = &self.grid {
+                    egui::ScrollArea::both().show(ui, |ui| ui.image(texture));
+                }
+            });
+        self.open = open;
+    }
+
+    fn render(&mut self, ctx: &egui::Context, scene: &Scene, gpu: Option<&mut Offscreen>) -> Result<(), String> {
+        let varies = self
+            .varies
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(str::parse)
+            .collect::<Result<Vec<Vary>, _>>()?;
+        let (columns, cells) = cells(scene, &varies)?;
+        let gpu = gpu.ok_or("no GPU renderer")?;
+        let images = cells
+            .iter()
+            .map(|(s, _)| gpu.render(s, 240, 180).map_err(|e| e.to_string()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let captions: Vec<String> = cells.into_iter().map(|(_, c)| c).collect();
+        let grid = grid_image(&images, &captions, columns, &heading(scene, "current scene", &varies))?;
+        let size = [grid.width() as usize, grid.height() as usize];
+        let rgba = image::DynamicImage::ImageRgb8(grid.clone()).to_rgba8();
+        let texture = ctx.load_texture(
+            "compare grid",
+            egui::ColorImage::from_rgba_unmultiplied(size, rgba.as_raw()),
+            egui::TextureOptions::LINEAR,
+        );
+        self.grid = Some((grid, texture));
+        Ok(())
+    }
+}
+
+/// Messages from the measuring thread.
+enum Progress {
+    Share(f32),
+    Done(Vec<Point>, bool),
+}
+
+/// State of the "Speed vs accuracy" window.
+#[derive(Default)]
+pub struct SpeedWindow {
+    /// Whether it is open.
+    pub open: bool,
+    running: Option<mpsc::Receiver<Progress>>,
+    share: f32,
+    points: Vec<Point>,
+    spheres: bool,
+}
+
+impl SpeedWindow {
+    /// Starts measuring `scene` on a thread of its own, with its own renderer on `context`'s device.
+    pub fn start(&mut self, scene: &Scene, context: Option<GpuContext>) {
+        let (sender, receiver) = mpsc::channel();
+        let scene = scene.clone();
+        let spheres = scene.objects.iter().any(|o| o.shape == Shape::Sphere);
+        std::thread::spawn(move || {
+            let mut gpu = context.map(Offscreen::with_context);
+            let progress = sender.clone();
+            let setup = Setup {
+                size: (320, 240),
+                frames: 5,
+                gpu: gpu.as_mut(),
+            };
+            let points = measure_scene(&scene, setup, |share| {
+                progress.send(Progress::Share(share)).ok();
+            });
+            sender.send(Progress::Done(points, spheres)).ok();
+        });
+        self.running = Some(receiver);
+        self.share = 0.0;
+    }
+
+    /// The window; `context` is the GPU the measurement may time.
+    pub fn ui(&mut self, ctx: &egui::Context, scene: &Scene, context: impl FnOnce() -> Option<GpuContext>) {
+        if let Some(receiver) = &self.running {
+            for message in receiver.try_iter() {
+                match message {
+                    Progress::Share(s) => self.share = s,
+                    Progress::Done(points, spheres) => {
+                        self.points = points;
+                        self.spheres = spheres;
+                        self.share = 1.0;
+                    }
+                }
+            }
+            if self.share >= 1.0 {
+                self.running = None;
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_millis(100));
+            }
+        }
+        let mut open = self.open;
+        egui::Window::new("Speed vs accuracy").open(&mut open).default_size([720.0, 480.0]).show(ctx, |ui| {
+            ui.horizontal(|ui| {
+                let idle = self.running.is_none();
+                if ui.add_enabled(idle, egui::Button::new("Measure this scene")).clicked() {
+                    self.start(scene, context());
+                }
+                if !idle {
+                    ui.add(egui::ProgressBar::new(self.share).show_percentage());
+                }
+            });
+            ui.label("Error (RMSE in 1/255 steps, log) against median ms per frame (log); circles: the auto level of detail");
+            self.plot_ui(ui);
+        });
+        self.open = open;
+    }
+
+    fn plot_ui(&self, ui: &mut egui::Ui) {
+        let log = |p: &Point| [p.median_ms.max(1e-3).log10(), (p.error.rmse + 0.01).log10()];
+        let power =
+            |mark: egui_plot::GridMark, _: &std::ops::RangeInclusive<f64>| format!("{:.3}", 10f64.powf(mark.value));
+        egui_plot::Plot::new("speed vs accuracy")
+            .legend(egui_plot::Legend::default())
+            .x_axis_label("median ms per frame")
+            .y_axis_label("RMSE + 0.01")
+            .x_axis_formatter(power)
+            .y_axis_formatter(power)
+            .show(ui, |plot| {
+                let mut labels: Vec<String> = Vec::new();
+                for p in &self.points {
+                    let label = p.method.label(self.spheres);
+                    if !labels.contains(&label) {
+                        labels.push(label);
+                    }
+                }
+                for label in &labels {
+                    let pts: Vec<[f64; 2]> = self
+                        .points
+                        .iter()
+                        .filter(|p| !p.auto && &p.method.label(self.spheres) == label)
+                        .map(log)
+                        .collect();
+                    plot.line(egui_plot::Line::new(label.clone(), pts));
+                }
+                let front: Vec<[f64; 2]> = pareto_front(&self.points).into_iter().map(log).collect();
+                plot.points(egui_plot::Points::new("Pareto front", front).radius(3.0));
+                let auto: Vec<[f64; 2]> = self.points.iter().filter(|p| p.auto).map(log).collect();
+                plot.points(
+                    egui_plot::Points::new("auto", auto)
+                        .radius(7.0)
+                        .shape(egui_plot::MarkerShape::Circle)
+                        .filled(false),
+                );
+            });
+    }
+}
+
+/// A gallery scene, parsed (the shipped texts are valid; a broken one reports why).
+pub fn gallery_scene(index: usize) -> Result<Scene, String> {
+    let (name, text) = GALLERY[index.min(GALLERY.len() - 1)];
+    scene::parse(text, name).map_err(|e| e.to_string())
+}
