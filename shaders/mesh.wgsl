@@ -18,12 +18,18 @@ struct VertexIn {
     @location(1) normal: vec3<f32>,
 }
 
+// Per-fragment lighting: what gets interpolated (the normal is renormalized by `shade`).
 struct FragmentIn {
     @builtin(position) clip: vec4<f32>,
     @location(0) world_position: vec3<f32>,
     @location(1) world_normal: vec3<f32>,
-    @location(2) color: vec3<f32>,
-    @location(3) @interpolate(flat) object: u32,
+    @location(2) @interpolate(flat) object: u32,
+}
+
+// Per-vertex (Gouraud) lighting: only the colour is interpolated.
+struct ColorIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) color: vec3<f32>,
 }
 
 // The unclamped colour: emission + k_a·A + Σ lights, over the lights that exist.
@@ -36,14 +42,12 @@ fn shade(material: Material, p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 }
 
 fn to_world(vertex: VertexIn, object_index: u32) -> FragmentIn {
-    let object = s_objects[object_index];
-    let world = object.world_from_object * vec4<f32>(vertex.position, 1.0);
+    let world = s_objects[object_index].world_from_object * vec4<f32>(vertex.position, 1.0);
     var out: FragmentIn;
     out.clip = u_frame.clip_from_world * world;
     out.world_position = world.xyz;
-    let n = safe_normalize((object.normal_matrix * vec4<f32>(vertex.normal, 0.0)).xyz);
+    let n = safe_normalize((s_objects[object_index].normal_matrix * vec4<f32>(vertex.normal, 0.0)).xyz);
     out.world_normal = select(vertex.normal, n.xyz, n.w != 0.0);
-    out.color = vec3<f32>(0.0);
     out.object = object_index;
     return out;
 }
@@ -54,10 +58,10 @@ fn vs_fragment_lit(vertex: VertexIn, @builtin(instance_index) object: u32) -> Fr
 }
 
 @vertex
-fn vs_vertex_lit(vertex: VertexIn, @builtin(instance_index) object: u32) -> FragmentIn {
-    var out = to_world(vertex, object);
-    out.color = clamp(shade(s_objects[object].material, out.world_position, out.world_normal), vec3<f32>(0.0), vec3<f32>(1.0));
-    return out;
+fn vs_vertex_lit(vertex: VertexIn, @builtin(instance_index) object: u32) -> ColorIn {
+    let world = to_world(vertex, object);
+    let c = shade(s_objects[object].material, world.world_position, world.world_normal);
+    return ColorIn(world.clip, clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)));
 }
 
 @fragment
@@ -67,6 +71,6 @@ fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
 }
 
 @fragment
-fn fs_vertex_lit(in: FragmentIn) -> @location(0) vec4<f32> {
+fn fs_vertex_lit(in: ColorIn) -> @location(0) vec4<f32> {
     return vec4<f32>(in.color, 1.0);
 }

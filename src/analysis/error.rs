@@ -21,19 +21,30 @@ pub struct ErrorStats {
     pub silhouette_pixels: usize,
 }
 
-/// Whether pixel (x, y) of `truth` is on a silhouette: its 3×3 neighbourhood holds more than one
-/// object id (background included), or the render covers it differently.
+/// Largest depth difference (normalized device depth) between neighbours on one surface.
+const DEPTH_STEP: f32 = 0.01;
+
+/// Whether pixel (x, y) is on a silhouette, where visibility rather than shading decides the
+/// colour: the truth's 3×3 neighbourhood holds more than one object id (background included)
+/// or a depth step (a part of the object in front of another, such as the handle over the
+/// body), or the render shows another object there.
 fn is_silhouette(truth: &Frame, test: &Frame, x: u32, y: u32) -> bool {
     let (w, h) = (truth.width as i64, truth.height as i64);
     let at = |x: i64, y: i64| (y * w + x) as usize;
-    let id = truth.objects[at(x.into(), y.into())];
-    if test.objects[at(x.into(), y.into())] != id {
+    let here = at(x.into(), y.into());
+    let (id, depth) = (truth.objects[here], truth.depth[here]);
+    if test.objects[here] != id {
         return true;
     }
     (-1..=1).any(|dy| {
         (-1..=1).any(|dx| {
             let (nx, ny) = (i64::from(x) + dx, i64::from(y) + dy);
-            nx < 0 || ny < 0 || nx >= w || ny >= h || truth.objects[at(nx, ny)] != id
+            nx < 0
+                || ny < 0
+                || nx >= w
+                || ny >= h
+                || truth.objects[at(nx, ny)] != id
+                || (truth.depth[at(nx, ny)] - depth).abs() > DEPTH_STEP
         })
     })
 }

@@ -20,6 +20,15 @@ fn shape_radius(shape: Shape) -> f32 {
     }
 }
 
+/// Radius of curvature that sets the tessellation: the sphere's radius; for the teapot, its
+/// body (half its depth, 0.61 in the fitted units), whose patches each turn a quarter circle.
+fn curvature_radius(shape: Shape) -> f32 {
+    match shape {
+        Shape::Sphere => 1.0,
+        Shape::Teapot => 0.61,
+    }
+}
+
 /// The camera for one image: matrices, and the numbers the level of detail needs.
 #[derive(Clone, Copy, Debug)]
 pub struct View {
@@ -120,48 +129,61 @@ impl View {
     }
 }
 
-/// One 8-bit colour step.
-const COLOR_STEP: f32 = 1.0 / 255.0;
-
 /// The tessellation level for an object: its fixed level, or for `"auto"` the coarsest that
-/// models no more than the picture needs (in sphere bands; a teapot patch spans about a quarter
-/// turn of normal, so its level is half the bands):
+/// models no more than the picture needs. Counted in sphere bands (π/bands radians of normal
+/// per quad). A teapot body patch turns a quarter circle, so for geometry its level is half
+/// the bands; the rim's lip turns a half circle within one patch, so for shading the level is
+/// the full bands (measured on `scenes/teapot.toml`: RMS 1.3 steps at half, 0.4 at full).
 ///
-/// - geometry: a sphere of r pixels cut into arcs of angle Δ deviates by r(1 − cos(Δ/2)) from
-///   its chords; requiring ≤ 0.5 px gives Δ_geo = 2 acos(1 − 0.5/r);
-/// - shading, with the lobe S(φ) = cos^e φ ≈ exp(−eφ²/2) of exponent e (α for Phong, β for
-///   Blinn), strength k = max k_s I_s, and m = 2 for Phong (v·r turns twice as fast as n) or 1
-///   for Blinn: per vertex, linear interpolation of S over m·Δ errs by k e (mΔ)²/8, so
-///   Δ_vertex = √(8/(255 k e))/m (and √(8/(255 k_d I_d)) for the diffuse cosine); per fragment,
-///   the interpolated normal errs by about Δ²/8, and |S'| ≤ 0.61√e, so
-///   Δ_fragment = √(8/(255 · 0.61 k m √e)); face normals err by up to 0.7Δ (first order), so
-///   Δ_face = 1/(255 · 0.7 (0.61 k m √e + k_d I_d));
-/// - no finer than edges of 2 pixels (π r / 2 bands): beyond that the pixels sample the
+/// - Geometry: an arc of radius r pixels cut into chords of angle Δ deviates by
+///   r(1 − cos(Δ/2)); requiring ≤ 0.5 px gives Δ_geo = 2 acos(1 − 0.5/r), with r the sphere's
+///   radius or the teapot body's (0.61 units) on screen.
+/// - Shading, measured as the RMS error over the object's pixels (what `chart` reports), kept
+///   at 0.7 of an 8-bit step. With the lobe S(φ) = cos^e φ ≈ exp(−eφ²/2) of exponent e (α for
+///   Phong, β for Blinn), strength k = max k_s I_s, and m = 2 for Phong (v·r turns twice as fast
+///   as n) or 1 for Blinn:
+///   - per vertex (Gouraud), linear interpolation of S across mΔ errs by k e (mΔ)²/8, so
+///     Δ_vertex = √(C_V/(k e))/m (the highlight must span several triangles);
+///   - per fragment, the interpolated normal errs by about Δ²/8, and the lobe's slope is at
+///     most 0.61√e (the diffuse cosine's 1), so Δ_fragment = √(C_F/(k m √e + k_d I_d));
+///   - face normals err to first order, Δ_face = C_FACE/(k m √e + k_d I_d);
+///   - the shapes are the error formulas; the constants are fitted on `scenes/sphere.toml`
+///     (α = 32, 480x360), where RMS = 0.93 at 64 bands per vertex and 0.82 at 16 per fragment.
+/// - No finer than edges of 2 pixels (π r / 2 bands): beyond that the pixels sample the
 ///   shading themselves, so the shading bound gives way to the pixel grid.
 ///
-/// bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)), at least 8, at most the largest level.
+/// sphere bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); teapot level = max(⌈π/Δ_geo⌉/2,
+/// min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); at least 8 (4 for the teapot's geometry), at most the largest level.
 #[must_use]
 pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
     let object = &scene.objects[index];
     let level = match object.tessellation {
         Tessellation::Level(level) => level,
         Tessellation::Auto => {
-            let radius = shape_radius(object.shape) * object.transform().max_scale();
+            let radius = curvature_radius(object.shape) * object.transform().max_scale();
             let pixels = view.projected_radius(object.translate, radius).max(1.0);
             let faceted = object.shape == Shape::Sphere && object.normals == crate::geometry::SphereNormals::Face;
-            let bands = auto_bands(scene, &object.material(), faceted, pixels);
+            let (geometric, shading) = auto_bands(scene, &object.material(), faceted, pixels);
             match object.shape {
-                Shape::Sphere => bands,
-                Shape::Teapot => (bands + 1) / 2,
+                Shape::Sphere => geometric.max(shading),
+                Shape::Teapot => ((geometric + 1) / 2).max(shading),
             }
         }
     };
     level.clamp(MIN_TESSELLATION, MAX_TESSELLATION) as u32
 }
 
-/// The sphere bands the `"auto"` rule asks for, for an object of `pixels` radius on screen.
+/// Fitted constant of the per-vertex rule (RMS 0.7 step).
+const C_VERTEX: f32 = 0.19;
+/// Fitted constant of the per-fragment rule (RMS 0.7 step).
+const C_FRAGMENT: f32 = 0.33;
+/// Fitted constant of the face-normal rule (RMS 0.7 step).
+const C_FACE: f32 = 0.02;
+
+/// The sphere bands the `"auto"` rule asks for geometry and for shading (capped by the pixel
+/// grid), for a curvature radius of `pixels` on screen.
 #[must_use]
-pub fn auto_bands(scene: &Scene, material: &Material, faceted: bool, pixels: f32) -> i64 {
+pub fn auto_bands(scene: &Scene, material: &Material, faceted: bool, pixels: f32) -> (i64, i64) {
     use std::f32::consts::PI;
     let geometric = PI / (2.0 * (1.0 - 0.5 / pixels).max(-1.0).acos());
     let strength = |k: Vec3, i: fn(&crate::scene::LightSpec) -> Vec3| {
@@ -171,24 +193,22 @@ pub fn auto_bands(scene: &Scene, material: &Material, faceted: bool, pixels: f32
             .map(|l| (k * i(l)).max_element())
             .fold(0.0f32, f32::max)
     };
-    let specular = strength(material.specular, |l| l.specular);
+    let specular = strength(material.specular, |l| l.specular).max(1e-6);
     let diffuse = strength(material.diffuse, |l| l.diffuse);
     let (exponent, m) = match scene.model {
         crate::shading::Model::Phong => (material.shininess, 2.0),
         crate::shading::Model::Blinn => (material.halfway_exponent, 1.0),
     };
-    let lobe_slope = 0.61 * specular * m * exponent.sqrt();
-    let step = match scene.shading {
-        _ if faceted => COLOR_STEP / (0.7 * (lobe_slope + diffuse)).max(1e-6),
-        crate::scene::ShadingFrequency::Vertex => {
-            let lobe = (8.0 * COLOR_STEP / (specular * exponent).max(1e-6)).sqrt() / m;
-            lobe.min((8.0 * COLOR_STEP / diffuse.max(1e-6)).sqrt())
-        }
-        crate::scene::ShadingFrequency::Fragment => (8.0 * COLOR_STEP / lobe_slope.max(1e-6)).sqrt(),
+    let exponent = exponent.max(1.0);
+    let step = if faceted {
+        C_FACE / (specular * m * exponent.sqrt() + diffuse)
+    } else if scene.shading == crate::scene::ShadingFrequency::Vertex {
+        (C_VERTEX / (specular * exponent)).sqrt() / m
+    } else {
+        (C_FRAGMENT / (specular * m * exponent.sqrt() + diffuse)).sqrt()
     };
-    let shading = PI / step;
-    let pixel_limit = PI * pixels / 2.0;
-    (geometric.max(shading.min(pixel_limit)).ceil() as i64).max(8)
+    let shading = (PI / step).min(PI * pixels / 2.0);
+    ((geometric.ceil() as i64).max(8), shading.ceil() as i64)
 }
 
 /// Whether a sphere of `radius` around `centre` can show in the view (a conservative test

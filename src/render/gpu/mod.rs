@@ -156,7 +156,7 @@ pub struct MeshRenderer {
     objects: Storage<GpuObject>,
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
-    draws: Vec<(MeshKey, u32)>,
+    draws: Vec<(MeshKey, std::ops::Range<u32>)>,
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
     frequency: ShadingFrequency,
@@ -356,7 +356,11 @@ impl MeshRenderer {
                 .or_insert_with(|| upload_mesh(device, scene, index, level));
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
-            self.draws.push((key, index as u32));
+            let instance = index as u32;
+            match self.draws.last_mut() {
+                Some((last, range)) if *last == key && range.end == instance => range.end += 1,
+                _ => self.draws.push((key, instance..instance + 1)),
+            }
         }
         let frame_number = self.frame_number;
         self.meshes
@@ -373,11 +377,13 @@ impl MeshRenderer {
             ShadingFrequency::Vertex => &self.vertex_lit,
         });
         pass.set_bind_group(0, &self.bind_group, &[]);
-        for (key, object) in &self.draws {
+        // Objects that share a mesh and sit next to each other in the scene are one instanced
+        // draw; the instance index picks each one's transform and material.
+        for (key, objects) in &self.draws {
             let Some(mesh) = self.meshes.get(key) else { continue };
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, *object..object + 1);
+            pass.draw_indexed(0..mesh.index_count, 0, objects.clone());
         }
     }
 }
