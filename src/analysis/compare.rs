@@ -1,7 +1,5 @@
 //! Comparison grids: one render per combination of parameter values, captioned, in one image.
 
-use plotters::prelude::*;
-
 use super::font;
 use crate::scene::{self, Scene};
 
@@ -185,19 +183,14 @@ pub fn grid_image(
             canvas.put_pixel(x0 + x, y0 + y, image::Rgb([p.0[0], p.0[1], p.0[2]]));
         }
     }
-    {
-        let backend = BitMapBackend::with_buffer(canvas.as_mut(), (w, h));
-        let root = backend.into_drawing_area();
-        let text = |size: f64| TextStyle::from((font::FAMILY, size).into_font()).color(&BLACK);
-        root.draw_text(heading, &text(16.0), (8, 7))
-            .map_err(|e| e.to_string())?;
-        for (k, caption) in captions.iter().enumerate() {
-            let x = (k % columns) as i32 * cw as i32 + 6;
-            let y = (TITLE_HEIGHT + (k / columns) as u32 * (ch + CAPTION_HEIGHT) + ch + 3) as i32;
-            root.draw_text(caption, &text(16.0), (x, y))
-                .map_err(|e| e.to_string())?;
-        }
-        root.present().map_err(|e| e.to_string())?;
+    font::draw_text(&mut canvas, heading, (8.0, 6.0), 17.0, [0, 0, 0]);
+    for (k, caption) in captions.iter().enumerate() {
+        let x = (k % columns) as u32 * cw + 6;
+        let y = TITLE_HEIGHT + (k / columns) as u32 * (ch + CAPTION_HEIGHT) + ch + 3;
+        // The largest size up to 16 px at which the caption fits its cell.
+        let fits = |size: &f32| font::text_width(caption, *size) + 12.0 <= cw as f32;
+        let size = [16.0, 14.0, 12.0, 11.0].into_iter().find(fits).unwrap_or(10.0);
+        font::draw_text(&mut canvas, caption, (x as f32, y as f32), size, [0, 0, 0]);
     }
     Ok(canvas)
 }

@@ -29,7 +29,7 @@ impl Viewport {
             adapter: render_state.adapter.get_info(),
         };
         Self {
-            offscreen: Offscreen::with_context(context),
+            offscreen: Offscreen::with_samples(context, 4),
             render_state: render_state.clone(),
             texture: None,
             drawn: None,

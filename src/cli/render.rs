@@ -32,6 +32,9 @@ pub struct RenderArgs {
     /// Ray-cast spheres exactly instead of tessellating them (CPU only): the ground truth.
     #[arg(long)]
     pub exact_spheres: bool,
+    /// Multisample anti-aliasing on the GPU (off by default, so pixels compare with the CPU's).
+    #[arg(long)]
+    pub msaa: bool,
 }
 
 /// Renders and writes the PNG; nothing is written on failure.
@@ -41,10 +44,17 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     if args.exact_spheres && args.backend == Some(Backend::Gpu) {
         anyhow::bail!("--exact-spheres ray-casts on the CPU; use it with --backend cpu");
     }
+    if args.msaa && (args.backend == Some(Backend::Cpu) || args.exact_spheres) {
+        anyhow::bail!("--msaa is a GPU option; the CPU renderer samples each pixel once");
+    }
     let gpu = if args.exact_spheres {
         None
     } else {
         open_gpu(args.backend)?
+    };
+    let gpu = match gpu {
+        Some(gpu) if args.msaa => Some(Offscreen::with_samples(gpu.context, 4)),
+        other => other,
     };
     let (image, backend) = match gpu {
         Some(mut gpu) => (

@@ -166,9 +166,10 @@ pub struct MeshRenderer {
 }
 
 impl MeshRenderer {
-    /// Builds the pipelines for a colour target of `format` (and a [`DEPTH_FORMAT`] depth buffer).
+    /// Builds the pipelines for a colour target of `format` and a [`DEPTH_FORMAT`] depth
+    /// buffer, both with `samples` samples per pixel (1: no multisampling).
     #[must_use]
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(mesh_shader_source().into()),
@@ -221,7 +222,10 @@ impl MeshRenderer {
                     stencil: wgpu::StencilState::default(),
                     bias: wgpu::DepthBiasState::default(),
                 }),
-                multisample: wgpu::MultisampleState::default(),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..wgpu::MultisampleState::default()
+                },
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some(fs),

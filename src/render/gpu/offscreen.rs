@@ -13,14 +13,16 @@ struct Target {
     height: u32,
     color: wgpu::TextureView,
     color_texture: wgpu::Texture,
+    /// The multisampled colour buffer that resolves into `color` (none without MSAA).
+    multisampled: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
 
 impl Target {
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let texture = |label, format, usage| {
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Self {
+        let texture = |label, format, usage, sample_count| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size: wgpu::Extent3d {
@@ -29,7 +31,7 @@ impl Target {
                     depth_or_array_layers: 1,
                 },
                 mip_level_count: 1,
-                sample_count: 1,
+                sample_count,
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage,
@@ -42,8 +44,23 @@ impl Target {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
+            1,
         );
-        let depth_texture = texture("offscreen depth", DEPTH_FORMAT, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let multisampled = (samples > 1).then(|| {
+            texture(
+                "offscreen multisampled colour",
+                OFFSCREEN_FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+                samples,
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
+        });
+        let depth_texture = texture(
+            "offscreen depth",
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            samples,
+        );
         // Rows of a texture-to-buffer copy must be padded to 256 bytes.
         let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
@@ -57,6 +74,7 @@ impl Target {
             height,
             color: color_texture.create_view(&wgpu::TextureViewDescriptor::default()),
             color_texture,
+            multisampled,
             depth: depth_texture.create_view(&wgpu::TextureViewDescriptor::default()),
             readback,
             padded_row,
@@ -104,22 +122,31 @@ pub struct Offscreen {
     pub context: GpuContext,
     renderer: MeshRenderer,
     target: Option<Target>,
+    samples: u32,
 }
 
 impl Offscreen {
-    /// Opens the default adapter and builds the pipelines.
+    /// Opens the default adapter and builds the pipelines (no multisampling).
     pub fn new() -> Result<Self, GpuError> {
         Ok(Self::with_context(GpuContext::new()?))
     }
 
-    /// Builds the pipelines on an existing device (the app shares eframe's).
+    /// Builds the pipelines on an existing device (the app shares eframe's), no multisampling.
     #[must_use]
     pub fn with_context(context: GpuContext) -> Self {
-        let renderer = MeshRenderer::new(&context.device, OFFSCREEN_FORMAT);
+        Self::with_samples(context, 1)
+    }
+
+    /// Builds the pipelines with `samples` samples per pixel (1, or 4 for MSAA; pixels then
+    /// differ from the CPU renderer's at edges).
+    #[must_use]
+    pub fn with_samples(context: GpuContext, samples: u32) -> Self {
+        let renderer = MeshRenderer::new(&context.device, OFFSCREEN_FORMAT, samples);
         Self {
             context,
             renderer,
             target: None,
+            samples,
         }
     }
 
@@ -178,7 +205,7 @@ impl Offscreen {
             .as_ref()
             .is_none_or(|t| (t.width, t.height) != (width, height));
         if resized {
-            self.target = Some(Target::new(device, width, height));
+            self.target = Some(Target::new(device, width, height, self.samples));
         }
         let target = self.target.as_ref().expect("made above");
         let view = View::new(scene, width, height);
@@ -190,9 +217,9 @@ impl Offscreen {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("offscreen"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &target.color,
+                    view: target.multisampled.as_ref().unwrap_or(&target.color),
                     depth_slice: None,
-                    resolve_target: None,
+                    resolve_target: target.multisampled.as_ref().map(|_| &target.color),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(self.renderer.background()),
                         store: wgpu::StoreOp::Store,
