@@ -116,3 +116,42 @@ fn compare_window_renders_a_grid() {
     harness.run();
     harness.get_by_role(Role::Image);
 }
+
+#[test]
+fn clicking_the_view_inspects_the_surface_point() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    let viewport = harness.state().viewport.as_ref().expect("viewport");
+    assert!(viewport.inspected.is_none());
+    // The default scene's sphere sits left of the viewport's centre.
+    let panel_right = 340.0;
+    let centre = egui::pos2(panel_right + (1100.0 - panel_right) * 0.3, 450.0);
+    harness.input_mut().events.push(egui::Event::PointerMoved(centre));
+    harness.input_mut().events.push(egui::Event::PointerButton {
+        pos: centre,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.input_mut().events.push(egui::Event::PointerButton {
+        pos: centre,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run();
+    let probe = harness
+        .state()
+        .viewport
+        .as_ref()
+        .expect("viewport")
+        .inspected
+        .expect("a surface was hit");
+    assert_eq!(probe.object, 0, "the sphere");
+    let on_sphere = (probe.position - harness.state().scene.objects[0].translate).length();
+    assert!(
+        (on_sphere - 1.0).abs() < 0.02,
+        "the point lies on the unit sphere: {on_sphere}"
+    );
+    harness.get_by_label_contains("The lighting model at the clicked point");
+}

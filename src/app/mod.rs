@@ -147,6 +147,31 @@ impl ExplorerApp {
         crate::cli::write_png(&image, path)
     }
 
+    /// The inspector: every term of the model at the surface point last clicked.
+    fn inspector_ui(&mut self, ctx: &egui::Context) {
+        let Some(viewport) = self.viewport.as_mut() else { return };
+        let Some(probe) = viewport.inspected else { return };
+        let Some(object) = self.scene.objects.get(probe.object) else {
+            return;
+        };
+        let material = object.material();
+        let lights = self.scene.lights();
+        let breakdown =
+            crate::shading::evaluate(&self.scene.lighting(&lights), &material, probe.position, probe.normal);
+        let text = crate::cli::to_text(&self.scene, &lights, &material, &probe, &breakdown);
+        let mut open = true;
+        egui::Window::new("Inspector")
+            .open(&mut open)
+            .default_pos([360.0, 60.0])
+            .show(ctx, |ui| {
+                ui.label("The lighting model at the clicked point (click the view to move it)");
+                ui.monospace(text);
+            });
+        if !open {
+            viewport.inspected = None;
+        }
+    }
+
     /// The scene as the renderer last received it.
     #[must_use]
     pub fn drawn_scene(&self) -> &Scene {
@@ -175,6 +200,7 @@ impl eframe::App for ExplorerApp {
             }
         });
         let ctx = ui.ctx().clone();
+        self.inspector_ui(&ctx);
         self.compare
             .ui(&ctx, &self.scene, self.viewport.as_mut().map(Viewport::offscreen_mut));
         let context = self.viewport.as_ref().map(Viewport::context);

@@ -17,6 +17,8 @@ pub struct Viewport {
     drawn: Option<(Arc<Scene>, [u32; 2])>,
     /// Milliseconds the last frame took on the GPU (drawn and waited on).
     pub frame_ms: f64,
+    /// The surface point last clicked, for the inspector.
+    pub inspected: Option<crate::cli::Probe>,
 }
 
 impl Viewport {
@@ -34,6 +36,7 @@ impl Viewport {
             texture: None,
             drawn: None,
             frame_ms: 0.0,
+            inspected: None,
         }
     }
 
@@ -75,7 +78,7 @@ impl Viewport {
                 scene.camera = *home;
             }
         });
-        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::drag());
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         let before = scene.camera;
         if response.dragged() {
             let delta = response.drag_delta();
@@ -91,6 +94,19 @@ impl Viewport {
             ui.ctx().request_repaint();
         }
         let pixels = rect.size() * ui.ctx().pixels_per_point();
+        if response.clicked()
+            && let Some(at) = response.interact_pointer_pos()
+        {
+            let local = (at - rect.min) * ui.ctx().pixels_per_point();
+            let view = crate::render::View::new(drawn, pixels.x.max(1.0) as u32, pixels.y.max(1.0) as u32);
+            self.inspected = crate::render::pick(drawn, &view, local.x, local.y).map(|(object, position, normal)| {
+                crate::cli::Probe {
+                    position,
+                    normal,
+                    object,
+                }
+            });
+        }
         let size = [pixels.x.round().max(1.0) as u32, pixels.y.round().max(1.0) as u32];
         let stale = self
             .drawn

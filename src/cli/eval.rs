@@ -82,7 +82,12 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
     Ok(if args.json {
         to_json(&breakdown).to_string()
     } else {
-        to_text(&scene, &lights, &material, args, &breakdown)
+        let probe = Probe {
+            position: args.position,
+            normal: args.normal,
+            object: args.object,
+        };
+        to_text(&scene, &lights, &material, &probe, &breakdown)
     })
 }
 
@@ -125,11 +130,24 @@ fn maybe(x: Option<f32>) -> String {
     x.map_or_else(|| "undefined".to_owned(), |x| format!("{x:.6}"))
 }
 
-fn to_text(
+/// Where a breakdown was evaluated: the point, the normal and the object whose material it used.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Probe {
+    /// Surface point.
+    pub position: Vec3,
+    /// Surface normal as given.
+    pub normal: Vec3,
+    /// Object index.
+    pub object: usize,
+}
+
+/// The breakdown as text, every term named as in the lecture (`eval` and the app's inspector).
+#[must_use]
+pub fn to_text(
     scene: &crate::scene::Scene,
     lights: &[crate::shading::Light],
     m: &Material,
-    args: &EvalArgs,
+    args: &Probe,
     b: &Breakdown,
 ) -> String {
     let mut s = String::new();

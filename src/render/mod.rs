@@ -289,3 +289,45 @@ pub fn to_rgba8(color: Vec3) -> [u8; 4] {
     let c = crate::shading::clamp_color(color) * 255.0;
     [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8, 255]
 }
+
+/// The nearest surface under pixel (x, y) of `view`: the object index, the world point, and the
+/// interpolated normal per-fragment shading would use there (the meshes at their current level).
+#[must_use]
+pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
+    let (origin, direction) = view.ray(x, y);
+    let mut best: Option<(f32, usize, Vec3, Vec3)> = None;
+    for object in draw_objects(scene, view) {
+        let mesh = &object.mesh;
+        for t in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+            let Some((distance, u, v)) = ray_triangle(
+                origin,
+                direction,
+                [mesh.positions[a], mesh.positions[b], mesh.positions[c]],
+            ) else {
+                continue;
+            };
+            if best.is_none_or(|(d, ..)| distance < d) {
+                let normal = (1.0 - u - v) * mesh.normals[a] + u * mesh.normals[b] + v * mesh.normals[c];
+                best = Some((distance, object.index, origin + distance * direction, normal));
+            }
+        }
+    }
+    best.map(|(_, index, point, normal)| (index, point, normal))
+}
+
+/// Möller–Trumbore: distance along the ray and barycentrics (u, v) of the hit, if any.
+fn ray_triangle(origin: Vec3, direction: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, f32, f32)> {
+    let (e1, e2) = (b - a, c - a);
+    let p = direction.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = origin - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = direction.dot(q) / det;
+    let t = e2.dot(q) / det;
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, u, v))
+}
