@@ -89,19 +89,9 @@ fn sphere_triangle_count_drops_degenerate_pole_triangles() {
     }
 }
 
-/// Möller–Trumbore: does the ray o + t d (t > 1e-4) cross the triangle?
-fn ray_hits(o: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> bool {
-    let (e1, e2) = (b - a, c - a);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 {
-        return false;
-    }
-    let s = o - a;
-    let u = s.dot(p) / det;
-    let q = s.cross(e1);
-    let v = d.dot(q) / det;
-    u >= 0.0 && v >= 0.0 && u + v <= 1.0 && e2.dot(q) / det > 1e-4
+/// Does the ray o + t d (t > 1e-4) cross the triangle?
+fn ray_hits(o: Vec3, d: Vec3, triangle: [Vec3; 3]) -> bool {
+    crate::render::ray_triangle(o, d, triangle).is_some_and(|(t, ..)| t > 1e-4)
 }
 
 #[test]

@@ -113,22 +113,11 @@ impl Evaluator {
         }
         encoder.copy_buffer_to_buffer(&output_buffer, 0, &readback, 0, size);
         context.queue.submit([encoder.finish()]);
-        let slice = readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            sender.send(r).ok();
-        });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| GpuError::Readback(e.to_string()))?
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        let mapped = slice
-            .get_mapped_range()
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        let values: &[[f32; 4]] = bytemuck::cast_slice(&mapped);
-        Ok(values.iter().map(|v| Vec3::new(v[0], v[1], v[2])).collect())
+        let mut out = Vec::with_capacity(cases.len());
+        super::read_buffer(device, &readback, |mapped| {
+            let values: &[[f32; 4]] = bytemuck::cast_slice(mapped);
+            out.extend(values.iter().map(|v| Vec3::new(v[0], v[1], v[2])));
+        })?;
+        Ok(out)
     }
 }

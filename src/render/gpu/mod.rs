@@ -86,6 +86,28 @@ impl GpuContext {
     }
 }
 
+/// Maps `buffer` (MAP_READ, its copy submitted), waits for the GPU, hands its bytes to `read`,
+/// and unmaps it again.
+pub(crate) fn read_buffer(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    read: impl FnOnce(&[u8]),
+) -> Result<(), GpuError> {
+    let failed = |e: &dyn std::fmt::Display| GpuError::Readback(e.to_string());
+    let slice = buffer.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        sender.send(result).ok();
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| failed(&e))?;
+    receiver.recv().map_err(|e| failed(&e))?.map_err(|e| failed(&e))?;
+    read(&slice.get_mapped_range().map_err(|e| failed(&e))?);
+    buffer.unmap();
+    Ok(())
+}
+
 /// Which mesh a draw uses: meshes are shared by every object with the same key.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct MeshKey {

@@ -172,29 +172,12 @@ impl Offscreen {
     pub fn render(&mut self, scene: &Scene, width: u32, height: u32) -> Result<image::RgbaImage, GpuError> {
         self.submit(scene, width, height, true);
         let target = self.target.as_ref().expect("submit made the target");
-        let slice = target.readback.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            sender.send(result).ok();
-        });
-        self.context
-            .device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        receiver
-            .recv()
-            .map_err(|e| GpuError::Readback(e.to_string()))?
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
         let mut pixels = Vec::with_capacity((4 * width * height) as usize);
-        {
-            let mapped = slice
-                .get_mapped_range()
-                .map_err(|e| GpuError::Readback(e.to_string()))?;
+        super::read_buffer(&self.context.device, &target.readback, |mapped| {
             for row in mapped.chunks_exact(target.padded_row as usize) {
                 pixels.extend_from_slice(&row[..(4 * width) as usize]);
             }
-        }
-        target.readback.unmap();
+        })?;
         image::RgbaImage::from_raw(width, height, pixels).ok_or_else(|| GpuError::Readback("short image".to_owned()))
     }
 
