@@ -157,10 +157,10 @@ fn teapot_ground_truth_is_what_fine_tessellation_converges_to() {
 
 #[test]
 fn auto_level_meets_its_error_bound_on_shipped_scenes() {
-    // The rule aims at 0.7 of a step RMS (src/render/mod.rs); the sphere and the teapot meet
-    // one step. The plate's small, low-exponent teapots measure about 2.6 at 500x600: the rule
-    // under-tessellates them (uniform level 16 gives 0.63); a known gap, bounded here so it
-    // cannot grow unnoticed.
+    // The rule aims at 0.7 of a step RMS (src/render/mod.rs). Measured: sphere 0.62, teapot
+    // 0.37. The plate's small teapots (31 px body radius at 500x600) measure 2.14: near their
+    // silhouettes the colour changes by several steps per pixel, so the chords' sub-pixel
+    // offset shows; uniform level 16 gives 0.63. A known gap, bounded so it cannot grow.
     for (name, bound) in [
         ("sphere.toml", 1.0),
         ("teapot.toml", 1.0),
