@@ -162,7 +162,8 @@ impl ExplorerApp {
         let mut open = true;
         egui::Window::new("Inspector")
             .open(&mut open)
-            .default_pos([360.0, 60.0])
+            .default_pos([720.0, 40.0])
+            .default_width(540.0)
             .show(ctx, |ui| {
                 ui.label("The lighting model at the clicked point (click the view to move it)");
                 ui.monospace(text);
