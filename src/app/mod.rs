@@ -173,11 +173,6 @@ impl ExplorerApp {
         }
     }
 
-    /// The scene as the renderer last received it.
-    #[must_use]
-    pub fn drawn_scene(&self) -> &Scene {
-        &self.drawn
-    }
 }
 
 impl eframe::App for ExplorerApp {
