@@ -262,6 +262,16 @@ pub struct Series {
     pub highlight: bool,
 }
 
+/// A log-axis tick label: plain between 0.01 and 10⁵, else in exponent form (1e-6).
+fn log_label(value: &f64) -> String {
+    if (0.01..1e5).contains(value) {
+        let text = format!("{value:.2}");
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        format!("{value:.0e}")
+    }
+}
+
 /// Draws `series` on log-log axes into an RGB image of `size`.
 pub fn draw_log_chart(
     title: &str,
@@ -300,6 +310,8 @@ pub fn draw_log_chart(
             .configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
+            .x_label_formatter(&log_label)
+            .y_label_formatter(&log_label)
             .label_style((font::FAMILY, 14))
             .axis_desc_style((font::FAMILY, 15))
             .draw()

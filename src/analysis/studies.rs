@@ -142,7 +142,7 @@ fn normal_errors(bands: u32, method: SphereNormals) -> (usize, f64, f64) {
 }
 
 /// Chart 3: angular error of each normal method against triangles, including the raw cross
-/// product at the poles (zero, so no direction: shown as 90°).
+/// product at the poles (it vanishes there; rounded, it points inward: 180°).
 pub fn normals_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), String> {
     let mut csv = String::from("method,bands,triangles,max_error_rad,mean_error_rad\n");
     let mut series = Vec::new();
@@ -166,23 +166,26 @@ pub fn normals_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), Stri
             highlight: false,
         });
     }
+    // The raw cross product ∂p/∂v × ∂p/∂u = cos u · p at the pole, with u = π/2 rounded to
+    // f32 as an f32 implementation computes it: cos u is −4.4e-8, so the normal flips inward.
     let mut raw = Vec::new();
     for &bands in &LEVELS {
-        let pole = sphere_derivatives(std::f64::consts::FRAC_PI_2, 0.0);
-        let defined = pole
+        let pole = sphere_derivatives(f64::from(std::f32::consts::FRAC_PI_2), 0.0);
+        let error = pole
             .dv
             .cross(pole.du)
             .try_normalize()
-            .is_some_and(|n| n.dot(Vec3::Y) > 0.999);
-        let error = if defined { 0.0 } else { std::f64::consts::FRAC_PI_2 };
+            .map_or(std::f64::consts::FRAC_PI_2, |n| {
+                f64::from(n.cross(Vec3::Y).length().atan2(n.dot(Vec3::Y)))
+            });
+        let triangles = 4 * bands * bands - 4 * bands;
         csv.push_str(&format!(
-            "raw cross product at the poles,{bands},{},{error:.3e},\n",
-            4 * bands * bands - 4 * bands
+            "raw cross product at the poles,{bands},{triangles},{error:.3e},\n"
         ));
-        raw.push(((4 * bands * bands - 4 * bands) as f64, error + 1e-7));
+        raw.push((f64::from(triangles), error + 1e-7));
     }
     series.push(Series {
-        label: "raw cross product at the poles (undefined)".to_owned(),
+        label: "raw cross product at the poles (flips inward)".to_owned(),
         points: raw,
         color: 5,
         highlight: false,

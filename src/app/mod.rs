@@ -172,7 +172,6 @@ impl ExplorerApp {
             viewport.inspected = None;
         }
     }
-
 }
 
 impl eframe::App for ExplorerApp {
