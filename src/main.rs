@@ -44,7 +44,7 @@ fn main() -> ExitCode {
         None => shading_explorer::app::run(shading_explorer::app::Options {
             scene: args.scene.clone(),
             screenshot: args.screenshot.clone(),
-            ephemeral: false,
+            ..shading_explorer::app::Options::default()
         })
         .map(|()| String::new()),
     };

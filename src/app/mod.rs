@@ -24,6 +24,8 @@ pub struct Options {
     pub screenshot: Option<PathBuf>,
     /// Ignore and do not write the persisted state (tests, screenshots).
     pub ephemeral: bool,
+    /// Set when the `--screenshot` could not be written, so the command exits non-zero.
+    pub screenshot_failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 /// Built-in layouts the objects section offers.
@@ -205,7 +207,12 @@ impl eframe::App for ExplorerApp {
         {
             match self.screenshot(&path) {
                 Ok(()) => println!("wrote {}", path.display()),
-                Err(e) => eprintln!("error: {e:#}"),
+                Err(e) => {
+                    eprintln!("error: {e:#}");
+                    self.options
+                        .screenshot_failed
+                        .store(true, std::sync::atomic::Ordering::Relaxed);
+                }
             }
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
         } else if self.options.screenshot.is_some() {
@@ -243,6 +250,7 @@ pub fn run(options: Options) -> anyhow::Result<()> {
         persist_window: !ephemeral,
         ..eframe::NativeOptions::default()
     };
+    let failed = std::sync::Arc::clone(&options.screenshot_failed);
     eframe::run_native(
         "shading-explorer",
         native,
@@ -250,5 +258,9 @@ pub fn run(options: Options) -> anyhow::Result<()> {
     )
     .map_err(|e| {
         anyhow::anyhow!("cannot open the window: {e}; `shading-explorer render SCENE -o OUT.png` works without one")
-    })
+    })?;
+    if failed.load(std::sync::atomic::Ordering::Relaxed) {
+        anyhow::bail!("the screenshot was not written");
+    }
+    Ok(())
 }
