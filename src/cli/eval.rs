@@ -91,8 +91,21 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
     })
 }
 
+/// An f32 as JSON with its own shortest digits (0.04945, not 0.04945000261068344).
+fn number(x: f32) -> Value {
+    x.to_string()
+        .parse::<f64>()
+        .ok()
+        .and_then(serde_json::Number::from_f64)
+        .map_or(Value::Null, Value::Number)
+}
+
+fn maybe_number(x: Option<f32>) -> Value {
+    x.map_or(Value::Null, number)
+}
+
 fn array(v: Vec3) -> Value {
-    json!([v.x, v.y, v.z])
+    Value::Array(v.to_array().map(number).to_vec())
 }
 
 fn optional(v: Option<Vec3>) -> Value {
@@ -102,8 +115,8 @@ fn optional(v: Option<Vec3>) -> Value {
 fn light_json(t: &LightTerms) -> Value {
     json!({
         "l": optional(t.l), "v": optional(t.v), "n": optional(t.n), "r": optional(t.r), "h": optional(t.h),
-        "distance": t.distance, "attenuation": t.attenuation,
-        "n_dot_l": t.n_dot_l, "v_dot_r": t.v_dot_r, "n_dot_h": t.n_dot_h,
+        "distance": maybe_number(t.distance), "attenuation": number(t.attenuation),
+        "n_dot_l": maybe_number(t.n_dot_l), "v_dot_r": maybe_number(t.v_dot_r), "n_dot_h": maybe_number(t.n_dot_h),
         "ambient": array(t.ambient), "diffuse": array(t.diffuse), "specular": array(t.specular),
     })
 }
