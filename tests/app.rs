@@ -17,12 +17,9 @@ fn harness() -> Option<Harness<'static, ExplorerApp>> {
         eprintln!("skipping UI test: {e}");
         return None;
     }
-    // The numeric drag values and path boxes carry their labels beside them, not as accessible
-    // names yet, so kittest's accessibility check is off (noted for the next engineer).
     Some(
         Harness::builder()
             .with_size(egui::vec2(1100.0, 900.0))
-            .with_accessibility_check(false)
             .wgpu()
             .build_eframe(|cc| {
                 ExplorerApp::new(

@@ -28,8 +28,8 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
 
 fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
-        ui.label("Scene file");
-        ui.text_edit_singleline(&mut app.file_path);
+        let label = ui.label("Scene file");
+        ui.text_edit_singleline(&mut app.file_path).labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("Load").clicked() {
@@ -38,14 +38,15 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         if ui.button("Save").clicked() {
             app.save_file();
         }
-        if ui.button("Screenshot").clicked() {
+        let button = ui.button("Screenshot");
+        if button.clicked() {
             let path = std::path::PathBuf::from(&app.screenshot_path);
             app.status = match app.screenshot(&path) {
                 Ok(()) => format!("wrote {}", path.display()),
                 Err(e) => format!("{e:#}"),
             };
         }
-        ui.text_edit_singleline(&mut app.screenshot_path);
+        ui.text_edit_singleline(&mut app.screenshot_path).labelled_by(button.id);
     });
 }
 
@@ -86,17 +87,18 @@ fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
 
 fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
     ui.horizontal(|ui| {
+        let name = ui.label(label);
         let mut rgb = value.to_array();
-        let mut changed = ui.color_edit_button_rgb(&mut rgb).changed();
+        let mut changed = ui.color_edit_button_rgb(&mut rgb).labelled_by(name.id).changed();
         for c in &mut rgb {
             changed |= ui
                 .add(egui::DragValue::new(c).speed(0.005).range(0.0..=1.0).max_decimals(3))
+                .labelled_by(name.id)
                 .changed();
         }
         if changed {
             *value = Vec3::from(rgb);
         }
-        ui.label(label);
     });
 }
 
@@ -109,22 +111,24 @@ fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
         } else {
             [1.0; 3]
         };
-        let picked = ui.color_edit_button_rgb(&mut color).changed();
+        let name = ui.label(label);
+        let picked = ui.color_edit_button_rgb(&mut color).labelled_by(name.id).changed();
         let scaled = ui
             .add(egui::Slider::new(&mut scale, 0.0..=10.0).max_decimals(3))
+            .labelled_by(name.id)
             .changed();
         if picked || scaled {
             *value = Vec3::from(color) * scale;
         }
-        ui.label(label);
     });
 }
 
 fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64) {
     ui.horizontal(|ui| {
-        ui.label(label);
+        let name = ui.label(label);
         for c in [&mut value.x, &mut value.y, &mut value.z] {
-            ui.add(egui::DragValue::new(c).speed(speed).max_decimals(3));
+            ui.add(egui::DragValue::new(c).speed(speed).max_decimals(3))
+                .labelled_by(name.id);
         }
     });
 }
@@ -226,25 +230,28 @@ fn object_distances(scene: &Scene) -> (f32, f32) {
 
 fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
     ui.horizontal(|ui| {
-        ui.label("f(d) = 1/(a + b d + c d²)");
+        let name = ui.label("f(d) = 1/(a + b d + c d²)").id;
         ui.add(
             egui::DragValue::new(&mut abc.x)
                 .prefix("a ")
                 .speed(0.01)
                 .range(0.0..=10.0),
-        );
+        )
+        .labelled_by(name);
         ui.add(
             egui::DragValue::new(&mut abc.y)
                 .prefix("b ")
                 .speed(0.005)
                 .range(0.0..=10.0),
-        );
+        )
+        .labelled_by(name);
         ui.add(
             egui::DragValue::new(&mut abc.z)
                 .prefix("c ")
                 .speed(0.002)
                 .range(0.0..=10.0),
-        );
+        )
+        .labelled_by(name);
     });
     if *abc == Vec3::ZERO {
         abc.x = 1e-3;
@@ -351,15 +358,17 @@ fn object_name(object: &ObjectSpec, index: usize) -> String {
 fn tessellation_ui(ui: &mut egui::Ui, object: &mut ObjectSpec) {
     ui.horizontal(|ui| {
         let mut auto = object.tessellation == Tessellation::Auto;
-        ui.checkbox(&mut auto, "auto tessellation");
+        let checkbox = ui.checkbox(&mut auto, "auto tessellation").id;
         let mut level = match object.tessellation {
             Tessellation::Level(l) => l,
             Tessellation::Auto => 16,
         };
-        let slider = ui.add_enabled(
-            !auto,
-            egui::Slider::new(&mut level, MIN_TESSELLATION..=MAX_TESSELLATION).logarithmic(true),
-        );
+        let slider = ui
+            .add_enabled(
+                !auto,
+                egui::Slider::new(&mut level, MIN_TESSELLATION..=MAX_TESSELLATION).logarithmic(true),
+            )
+            .labelled_by(checkbox);
         object.tessellation = if auto && !slider.changed() {
             Tessellation::Auto
         } else {

@@ -83,8 +83,9 @@ impl CompareWindow {
             .open(&mut open)
             .default_width(700.0)
             .show(ctx, |ui| {
-                ui.label("One KEY=V1,V2,... per line (a path into the scene format); the first runs along columns");
-                ui.text_edit_multiline(&mut self.varies);
+                let label =
+                    ui.label("One KEY=V1,V2,... per line (a path into the scene format); the first runs along columns");
+                ui.text_edit_multiline(&mut self.varies).labelled_by(label.id);
                 ui.horizontal(|ui| {
                     if ui.button("Render grid").clicked() {
                         self.message = match self.render(ctx, scene, gpu) {
@@ -92,7 +93,8 @@ impl CompareWindow {
                             Err(e) => e,
                         };
                     }
-                    ui.text_edit_singleline(&mut self.path);
+                    let label = ui.label("save to");
+                    ui.text_edit_singleline(&mut self.path).labelled_by(label.id);
                     if ui.add_enabled(self.grid.is_some(), egui::Button::new("Save")).clicked()
                         && let Some((grid, _)) = &self.grid
                     {
