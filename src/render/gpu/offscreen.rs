@@ -150,7 +150,7 @@ impl Offscreen {
         }
     }
 
-    /// The colour texture of the last frame, and whether it was made anew for that frame.
+    /// The colour texture of the last frame (replaced when the size changes).
     #[must_use]
     pub fn color_view(&self) -> Option<&wgpu::TextureView> {
         self.target.as_ref().map(|t| &t.color)
