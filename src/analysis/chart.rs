@@ -200,21 +200,21 @@ pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnM
     points
 }
 
-/// Points no other point beats in both cost (median ms) and error (RMSE), per model.
+/// Points no other point of the same model beats in both `cost` and error (RMSE), cheapest first.
 #[must_use]
-pub fn pareto_front(points: &[Point]) -> Vec<&Point> {
+pub fn pareto_front(points: &[Point], cost: impl Fn(&Point) -> f64) -> Vec<&Point> {
     let mut front: Vec<&Point> = points
         .iter()
         .filter(|p| {
             !points.iter().any(|q| {
                 q.method.model == p.method.model
-                    && q.median_ms <= p.median_ms
+                    && cost(q) <= cost(p)
                     && q.error.rmse <= p.error.rmse
-                    && (q.median_ms < p.median_ms || q.error.rmse < p.error.rmse)
+                    && (cost(q) < cost(p) || q.error.rmse < p.error.rmse)
             })
         })
         .collect();
-    front.sort_by(|a, b| a.median_ms.total_cmp(&b.median_ms));
+    front.sort_by(|a, b| cost(a).total_cmp(&cost(b)));
     front
 }
 
@@ -380,7 +380,7 @@ pub fn methods_chart(
         });
     }
     for (k, model) in [Model::Phong, Model::Blinn].into_iter().enumerate() {
-        let front: Vec<(f64, f64)> = pareto_front(points)
+        let front: Vec<(f64, f64)> = pareto_front(points, |p| p.median_ms)
             .into_iter()
             .filter(|p| p.method.model == model)
             .map(error_axis)

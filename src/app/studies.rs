@@ -157,6 +157,8 @@ pub struct SpeedWindow {
     share: f32,
     points: Vec<Point>,
     spheres: bool,
+    /// Cost axis: median milliseconds (noisy while the app draws too) instead of triangles.
+    by_time: bool,
 }
 
 impl SpeedWindow {
@@ -202,29 +204,41 @@ impl SpeedWindow {
             }
         }
         let mut open = self.open;
-        egui::Window::new("Speed vs accuracy").open(&mut open).default_size([720.0, 480.0]).show(ctx, |ui| {
-            ui.horizontal(|ui| {
-                let idle = self.running.is_none();
-                if ui.add_enabled(idle, egui::Button::new("Measure this scene")).clicked() {
-                    self.start(scene, context());
-                }
-                if !idle {
-                    ui.add(egui::ProgressBar::new(self.share).show_percentage());
-                }
+        egui::Window::new("Speed vs accuracy")
+            .open(&mut open)
+            .default_size([720.0, 480.0])
+            .show(ctx, |ui| {
+                ui.horizontal(|ui| {
+                    let idle = self.running.is_none();
+                    if ui.add_enabled(idle, egui::Button::new("Measure this scene")).clicked() {
+                        self.start(scene, context());
+                    }
+                    if !idle {
+                        ui.add(egui::ProgressBar::new(self.share).show_percentage());
+                    }
+                });
+                ui.horizontal(|ui| {
+                    ui.label("Cost axis");
+                    ui.radio_value(&mut self.by_time, false, "triangles");
+                    ui.radio_value(&mut self.by_time, true, "median ms (shares the CPU with the app)");
+                });
+                ui.label("Error (RMSE in 1/255 steps) against cost, both log; circles: the auto level of detail");
+                self.plot_ui(ui);
             });
-            ui.label("Error (RMSE in 1/255 steps, log) against median ms per frame (log); circles: the auto level of detail");
-            self.plot_ui(ui);
-        });
         self.open = open;
     }
 
     fn plot_ui(&self, ui: &mut egui::Ui) {
-        let log = |p: &Point| [p.median_ms.max(1e-3).log10(), (p.error.rmse + 0.01).log10()];
+        let by_time = self.by_time;
+        let log = |p: &Point| {
+            let cost = if by_time { p.median_ms } else { p.triangles as f64 };
+            [cost.max(1e-3).log10(), (p.error.rmse + 0.01).log10()]
+        };
         let power =
             |mark: egui_plot::GridMark, _: &std::ops::RangeInclusive<f64>| format!("{:.3}", 10f64.powf(mark.value));
         egui_plot::Plot::new("speed vs accuracy")
             .legend(egui_plot::Legend::default())
-            .x_axis_label("median ms per frame")
+            .x_axis_label(if by_time { "median ms per frame" } else { "triangles" })
             .y_axis_label("RMSE + 0.01")
             .x_axis_formatter(power)
             .y_axis_formatter(power)
@@ -245,7 +259,11 @@ impl SpeedWindow {
                         .collect();
                     plot.line(egui_plot::Line::new(label.clone(), pts));
                 }
-                let front: Vec<[f64; 2]> = pareto_front(&self.points).into_iter().map(log).collect();
+                let front: Vec<[f64; 2]> =
+                    pareto_front(&self.points, |p| if by_time { p.median_ms } else { p.triangles as f64 })
+                        .into_iter()
+                        .map(log)
+                        .collect();
                 plot.points(egui_plot::Points::new("Pareto front", front).radius(3.0));
                 let auto: Vec<[f64; 2]> = self.points.iter().filter(|p| p.auto).map(log).collect();
                 plot.points(
