@@ -86,9 +86,54 @@ struct ScreenVertex {
 /// A triangle ready to rasterize.
 #[derive(Clone, Copy, Debug)]
 struct ScreenTriangle {
+    /// Corners, counter-clockwise on screen (y down).
     v: [ScreenVertex; 3],
+    /// Twice the screen area, positive.
+    area: f32,
     object: u32,
     rows: (u32, u32),
+}
+
+/// One pixel a triangle covers: barycentric weights, depth and 1/w there.
+struct Coverage<'a> {
+    v: &'a [ScreenVertex; 3],
+    b: [f32; 3],
+    depth: f32,
+    inv_w: f32,
+}
+
+impl Coverage<'_> {
+    /// The perspective-correct interpolation of a per-vertex attribute (stored divided by w).
+    fn interpolate(&self, f: fn(&ScreenVertex) -> Vec3) -> Vec3 {
+        let [v0, v1, v2] = self.v;
+        (self.b[0] * f(v0) + self.b[1] * f(v1) + self.b[2] * f(v2)) / self.inv_w
+    }
+}
+
+impl ScreenTriangle {
+    /// Calls `visit` for every pixel centre in `rows` × [0, `width`) inside the triangle, with
+    /// the top-left fill rule so a centre on a shared edge belongs to one triangle only.
+    fn for_each_pixel(&self, rows: std::ops::Range<u32>, width: u32, mut visit: impl FnMut(u32, u32, &Coverage<'_>)) {
+        let (y0, y1) = (self.rows.0.max(rows.start), self.rows.1.min(rows.end));
+        let v = &self.v;
+        let p = v.map(|s| (s.x, s.y));
+        let x_min = p.iter().map(|q| q.0).fold(f32::INFINITY, f32::min).max(0.0).floor() as u32;
+        let x_max = (p.iter().map(|q| q.0).fold(f32::NEG_INFINITY, f32::max).ceil().max(0.0) as u32).min(width);
+        let owns = [owns_edge(p[1], p[2]), owns_edge(p[2], p[0]), owns_edge(p[0], p[1])];
+        for y in y0..y1 {
+            for x in x_min..x_max {
+                let c = (x as f32 + 0.5, y as f32 + 0.5);
+                let e = [edge(p[1], p[2], c), edge(p[2], p[0], c), edge(p[0], p[1], c)];
+                if !(0..3).all(|k| e[k] > 0.0 || (e[k] == 0.0 && owns[k])) {
+                    continue;
+                }
+                let b = e.map(|w| w / self.area);
+                let depth = b[0] * v[0].depth + b[1] * v[1].depth + b[2] * v[2].depth;
+                let inv_w = b[0] * v[0].inv_w + b[1] * v[1].inv_w + b[2] * v[2].inv_w;
+                visit(x, y, &Coverage { v, b, depth, inv_w });
+            }
+        }
+    }
 }
 
 /// Renders `scene` at `width` × `height`.
@@ -190,24 +235,23 @@ fn screen_triangles(
     out
 }
 
-/// Clips a triangle against the near plane z ≥ 0 (clip space); returns 0, 1 or 2 triangles.
-fn clip_near(v: [ClipVertex; 3]) -> Vec<[ClipVertex; 3]> {
-    if v.iter().all(|c| c.clip.z >= 0.0) {
-        return vec![v];
-    }
-    let mut polygon = Vec::with_capacity(4);
+/// Clips a triangle against the near plane z ≥ 0 (clip space): 0, 1 or 2 triangles, without
+/// touching the heap (this runs once per triangle).
+fn clip_near(v: [ClipVertex; 3]) -> impl Iterator<Item = [ClipVertex; 3]> {
+    let mut polygon = [v[0]; 4];
+    let mut len = 0;
     for k in 0..3 {
         let (a, b) = (&v[k], &v[(k + 1) % 3]);
         if a.clip.z >= 0.0 {
-            polygon.push(*a);
+            polygon[len] = *a;
+            len += 1;
         }
         if (a.clip.z >= 0.0) != (b.clip.z >= 0.0) {
-            polygon.push(a.lerp(b, a.clip.z / (a.clip.z - b.clip.z)));
+            polygon[len] = a.lerp(b, a.clip.z / (a.clip.z - b.clip.z));
+            len += 1;
         }
     }
-    (1..polygon.len().saturating_sub(1))
-        .map(|k| [polygon[0], polygon[k], polygon[k + 1]])
-        .collect()
+    (1..len.saturating_sub(1)).map(move |k| [polygon[0], polygon[k], polygon[k + 1]])
 }
 
 fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32) -> Option<ScreenTriangle> {
@@ -223,14 +267,27 @@ fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32) -> Option<ScreenTria
             color: c.color * inv_w,
         }
     });
+    let mut s = s;
+    let area = edge((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
+    if area == 0.0 || !area.is_finite() {
+        return None;
+    }
+    if area < 0.0 {
+        s.swap(1, 2);
+    }
     let (y_min, y_max) = s.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
         (lo.min(p.y), hi.max(p.y))
     });
-    if !(y_min.is_finite() && y_max.is_finite()) || y_max < 0.0 || y_min > view.height as f32 {
+    if y_max < 0.0 || y_min > view.height as f32 {
         return None;
     }
     let rows = (y_min.max(0.0).floor() as u32, (y_max.ceil() as u32).min(view.height));
-    Some(ScreenTriangle { v: s, object, rows })
+    Some(ScreenTriangle {
+        v: s,
+        area: area.abs(),
+        object,
+        rows,
+    })
 }
 
 /// Edge function: twice the signed area of (a, b, p).
@@ -275,51 +332,19 @@ impl Band<'_> {
         materials: &[Material],
         frequency: ShadingFrequency,
     ) {
-        let rows = self.rows();
-        let (y0, y1) = (t.rows.0.max(rows.start), t.rows.1.min(rows.end));
-        if y0 >= y1 {
-            return;
-        }
-        let mut v = t.v;
-        let p = v.map(|s| (s.x, s.y));
-        let area = edge(p[0], p[1], p[2]);
-        if area == 0.0 || !area.is_finite() {
-            return;
-        }
-        if area < 0.0 {
-            v.swap(1, 2);
-        }
-        let p = v.map(|s| (s.x, s.y));
-        let area = area.abs();
-        let x_min = p.iter().map(|q| q.0).fold(f32::INFINITY, f32::min).max(0.0).floor() as u32;
-        let x_max = (p.iter().map(|q| q.0).fold(f32::NEG_INFINITY, f32::max).ceil().max(0.0) as u32).min(self.width);
-        let owns = [owns_edge(p[1], p[2]), owns_edge(p[2], p[0]), owns_edge(p[0], p[1])];
         let material = &materials[t.object as usize];
-        for y in y0..y1 {
-            for x in x_min..x_max {
-                let c = (x as f32 + 0.5, y as f32 + 0.5);
-                let e = [edge(p[1], p[2], c), edge(p[2], p[0], c), edge(p[0], p[1], c)];
-                let inside = (0..3).all(|k| e[k] > 0.0 || (e[k] == 0.0 && owns[k]));
-                if !inside {
-                    continue;
-                }
-                let b = e.map(|w| w / area);
-                let depth = b[0] * v[0].depth + b[1] * v[1].depth + b[2] * v[2].depth;
-                let inv_w = b[0] * v[0].inv_w + b[1] * v[1].inv_w + b[2] * v[2].inv_w;
-                let interpolate =
-                    |f: fn(&ScreenVertex) -> Vec3| (b[0] * f(&v[0]) + b[1] * f(&v[1]) + b[2] * f(&v[2])) / inv_w;
-                let color = match frequency {
-                    ShadingFrequency::Vertex => interpolate(|s| s.color),
-                    ShadingFrequency::Fragment => clamp_color(shade(
-                        lighting,
-                        material,
-                        interpolate(|s| s.position),
-                        interpolate(|s| s.normal),
-                    )),
-                };
-                self.write(x, y, depth, t.object, color);
-            }
-        }
+        t.for_each_pixel(self.rows(), self.width, |x, y, pixel| {
+            let color = match frequency {
+                ShadingFrequency::Vertex => pixel.interpolate(|s| s.color),
+                ShadingFrequency::Fragment => clamp_color(shade(
+                    lighting,
+                    material,
+                    pixel.interpolate(|s| s.position),
+                    pixel.interpolate(|s| s.normal),
+                )),
+            };
+            self.write(x, y, pixel.depth, t.object, color);
+        });
     }
 
     /// Ray-casts the exact sphere world_from_object · (unit sphere) into this band.
@@ -388,34 +413,13 @@ pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes
             let Some(s) = to_screen(&triangle, view, 0) else {
                 continue;
             };
-            let mut v = s.v;
-            let area = edge((v[0].x, v[0].y), (v[1].x, v[1].y), (v[2].x, v[2].y));
-            if area == 0.0 || !area.is_finite() {
-                continue;
-            }
-            if area < 0.0 {
-                v.swap(1, 2);
-            }
-            let p = v.map(|q| (q.x, q.y));
-            let x_min = p.iter().map(|q| q.0).fold(f32::INFINITY, f32::min).max(0.0).floor() as u32;
-            let x_max = (p.iter().map(|q| q.0).fold(0.0, f32::max).ceil() as u32).min(view.width);
-            for y in s.rows.0..s.rows.1 {
-                for x in x_min..x_max {
-                    let c = (x as f32 + 0.5, y as f32 + 0.5);
-                    let e = [edge(p[1], p[2], c), edge(p[2], p[0], c), edge(p[0], p[1], c)];
-                    if e.iter().any(|&w| w < 0.0) {
-                        continue;
-                    }
-                    let b = e.map(|w| w / area.abs());
-                    let z = b[0] * v[0].depth + b[1] * v[1].depth + b[2] * v[2].depth;
-                    let i = (y * view.width + x) as usize;
-                    if z < depth[i] && (0.0..=1.0).contains(&z) {
-                        let inv_w = b[0] * v[0].inv_w + b[1] * v[1].inv_w + b[2] * v[2].inv_w;
-                        depth[i] = z;
-                        out[i] = Some((b[0] * v[0].color + b[1] * v[1].color + b[2] * v[2].color) / inv_w);
-                    }
+            s.for_each_pixel(0..view.height, view.width, |x, y, pixel| {
+                let i = (y * view.width + x) as usize;
+                if pixel.depth < depth[i] && (0.0..=1.0).contains(&pixel.depth) {
+                    depth[i] = pixel.depth;
+                    out[i] = Some(pixel.interpolate(|s| s.color));
                 }
-            }
+            });
         }
     }
     out
