@@ -179,22 +179,24 @@ pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnM
     let methods = methods(scene);
     let (w, h) = setup.size;
     let mut points = Vec::new();
+    // The ground truth depends on the model only, not on frequency, level or normal method.
+    let truth_for = |model| ground_truth(&Scene { model, ..scene.clone() }, w, h);
+    let mut truth: Option<(Model, crate::render::cpu::Frame)> = None;
     for (k, method) in methods.iter().enumerate() {
-        let truth_scene = Scene {
-            model: method.model,
-            ..scene.clone()
-        };
-        let truth = ground_truth(&truth_scene, w, h);
+        if truth.as_ref().is_none_or(|(model, _)| *model != method.model) {
+            truth = Some((method.model, truth_for(method.model)));
+        }
+        let Some((_, truth)) = truth.as_ref() else { continue };
         let mut previous: Option<Vec<[u8; 4]>> = None;
         for &level in &LEVELS {
-            let (point, pixels) = measure_one(&mut setup, scene, *method, Some(level), &truth);
+            let (point, pixels) = measure_one(&mut setup, scene, *method, Some(level), truth);
             points.push(point);
             if previous.as_ref() == Some(&pixels) {
                 break;
             }
             previous = Some(pixels);
         }
-        points.push(measure_one(&mut setup, scene, *method, None, &truth).0);
+        points.push(measure_one(&mut setup, scene, *method, None, truth).0);
         progress((k + 1) as f32 / methods.len() as f32);
     }
     points

@@ -62,6 +62,8 @@ pub struct ExplorerApp {
     pub speed: SpeedWindow,
     /// The one-line explanation of the gallery case on show, if any.
     pub explanation: String,
+    /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
+    inspection: Option<(crate::cli::Probe, Arc<Scene>, String)>,
     options: Options,
     frames: u64,
 }
@@ -106,6 +108,7 @@ impl ExplorerApp {
             compare: CompareWindow::default(),
             speed: SpeedWindow::default(),
             explanation: String::new(),
+            inspection: None,
             options,
             frames: 0,
         }
@@ -152,15 +155,27 @@ impl ExplorerApp {
     /// The inspector: every term of the model at the surface point last clicked.
     fn inspector_ui(&mut self, ctx: &egui::Context) {
         let Some(viewport) = self.viewport.as_mut() else { return };
-        let Some(probe) = viewport.inspected else { return };
-        let Some(object) = self.scene.objects.get(probe.object) else {
+        let Some(probe) = viewport.inspected else {
+            self.inspection = None;
             return;
         };
-        let material = object.material();
-        let lights = self.scene.lights();
-        let breakdown =
-            crate::shading::evaluate(&self.scene.lighting(&lights), &material, probe.position, probe.normal);
-        let text = crate::cli::to_text(&self.scene, &lights, &material, &probe, &breakdown);
+        // Evaluate again only when the point or the scene changed, not on every repaint.
+        let stale = self
+            .inspection
+            .as_ref()
+            .is_none_or(|(p, scene, _)| *p != probe || !Arc::ptr_eq(scene, &self.drawn));
+        if stale {
+            let Some(object) = self.drawn.objects.get(probe.object) else {
+                return;
+            };
+            let material = object.material();
+            let lights = self.drawn.lights();
+            let breakdown =
+                crate::shading::evaluate(&self.drawn.lighting(&lights), &material, probe.position, probe.normal);
+            let text = crate::cli::to_text(&self.drawn, &lights, &material, &probe, &breakdown);
+            self.inspection = Some((probe, Arc::clone(&self.drawn), text));
+        }
+        let Some((_, _, text)) = &self.inspection else { return };
         let mut open = true;
         egui::Window::new("Inspector")
             .open(&mut open)
@@ -168,7 +183,7 @@ impl ExplorerApp {
             .default_width(540.0)
             .show(ctx, |ui| {
                 ui.label("The lighting model at the clicked point (click the view to move it)");
-                ui.monospace(text);
+                ui.monospace(text.as_str());
             });
         if !open {
             viewport.inspected = None;
