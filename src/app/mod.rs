@@ -215,8 +215,7 @@ impl eframe::App for ExplorerApp {
         self.inspector_ui(&ctx);
         self.compare
             .ui(&ctx, &self.scene, self.viewport.as_mut().map(Viewport::offscreen_mut));
-        let context = self.viewport.as_ref().map(Viewport::context);
-        self.speed.ui(&ctx, &self.scene, move || context);
+        self.speed.ui(&ctx, &self.scene, self.viewport.as_ref());
         if let Some(path) = self.options.screenshot.clone()
             && self.frames == 4
         {

@@ -184,8 +184,8 @@ impl SpeedWindow {
         self.share = 0.0;
     }
 
-    /// The window; `context` is the GPU the measurement may time.
-    pub fn ui(&mut self, ctx: &egui::Context, scene: &Scene, context: impl FnOnce() -> Option<GpuContext>) {
+    /// The window; the measurement times on the viewport's device when there is one.
+    pub fn ui(&mut self, ctx: &egui::Context, scene: &Scene, viewport: Option<&super::Viewport>) {
         if let Some(receiver) = &self.running {
             for message in receiver.try_iter() {
                 match message {
@@ -211,7 +211,7 @@ impl SpeedWindow {
                 ui.horizontal(|ui| {
                     let idle = self.running.is_none();
                     if ui.add_enabled(idle, egui::Button::new("Measure this scene")).clicked() {
-                        self.start(scene, context());
+                        self.start(scene, viewport.map(super::Viewport::context));
                     }
                     if !idle {
                         ui.add(egui::ProgressBar::new(self.share).show_percentage());
