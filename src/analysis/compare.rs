@@ -183,14 +183,24 @@ pub fn grid_image(
             canvas.put_pixel(x0 + x, y0 + y, image::Rgb([p.0[0], p.0[1], p.0[2]]));
         }
     }
-    font::draw_text(&mut canvas, heading, (8.0, 6.0), 17.0, [0, 0, 0]);
+    // The title and each caption take the largest size up to 17 / 16 px that fits the width.
+    let fitting = |text: &str, largest: f32, width: u32| {
+        [largest, 14.0, 12.0, 11.0]
+            .into_iter()
+            .find(|&size| font::text_width(text, size) + 12.0 <= width as f32)
+            .unwrap_or(10.0)
+    };
+    font::draw_text(&mut canvas, heading, (8.0, 6.0), fitting(heading, 17.0, w), [0, 0, 0]);
     for (k, caption) in captions.iter().enumerate() {
         let x = (k % columns) as u32 * cw + 6;
         let y = TITLE_HEIGHT + (k / columns) as u32 * (ch + CAPTION_HEIGHT) + ch + 3;
-        // The largest size up to 16 px at which the caption fits its cell.
-        let fits = |size: &f32| font::text_width(caption, *size) + 12.0 <= cw as f32;
-        let size = [16.0, 14.0, 12.0, 11.0].into_iter().find(fits).unwrap_or(10.0);
-        font::draw_text(&mut canvas, caption, (x as f32, y as f32), size, [0, 0, 0]);
+        font::draw_text(
+            &mut canvas,
+            caption,
+            (x as f32, y as f32),
+            fitting(caption, 16.0, cw),
+            [0, 0, 0],
+        );
     }
     Ok(canvas)
 }
