@@ -17,9 +17,5 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let p = s_inputs[2u * i].xyz;
     let n = s_inputs[2u * i + 1u].xyz;
-    var sum = s_material.emission.xyz + s_material.ambient.xyz * u_frame.global_ambient.xyz;
-    for (var k = 0u; k < u_frame.flags.z; k = k + 1u) {
-        sum = sum + light_total(s_lights[k], u_frame, s_material, p, n);
-    }
-    s_outputs[i] = vec4<f32>(sum, 1.0);
+    s_outputs[i] = vec4<f32>(shade(s_material, p, n), 1.0);
 }

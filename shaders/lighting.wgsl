@@ -91,8 +91,17 @@ fn specular_power(cosine: f32, exponent: f32) -> f32 {
     return pow(base, exponent);
 }
 
-// One light's ambient + diffuse + specular at point p with normal `normal` (any length).
-fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
+// v at point p: toward the eye (local viewer) or the fixed direction (infinite viewer).
+fn view_vector(frame: Frame, p: vec3<f32>) -> vec4<f32> {
+    if frame.flags.w == 1u {
+        return safe_normalize(frame.viewer.xyz - p);
+    }
+    return safe_normalize(frame.viewer.xyz);
+}
+
+// One light's ambient + diffuse + specular at point p, with n = safe_normalize(normal) and
+// v = view_vector(frame, p) computed once for all lights (they do not depend on the light).
+fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, n: vec4<f32>, v: vec4<f32>) -> vec3<f32> {
     var l = vec4<f32>(0.0);
     var f = 1.0;
     if light.place.w == 0.0 {
@@ -102,11 +111,6 @@ fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, nor
         l = safe_normalize(to_light);
         f = attenuation(light.attenuation.xyz, safe_length(to_light));
     }
-    var v = safe_normalize(frame.viewer.xyz);
-    if frame.flags.w == 1u {
-        v = safe_normalize(frame.viewer.xyz - p);
-    }
-    let n = safe_normalize(normal);
     var ambient = material.ambient.xyz * light.ambient.xyz;
     if frame.flags.y == 1u {
         ambient = ambient * f;
@@ -132,4 +136,17 @@ fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, nor
     let diffuse = material.diffuse.xyz * light.diffuse.xyz * n_dot_l;
     let specular = material.specular.xyz * light.specular.xyz * s;
     return ambient + f * diffuse + f * specular;
+}
+
+// The unclamped colour e + k_a·A + Σ lights at p with normal `normal` (any length), over the
+// lights that exist. Reads u_frame and s_lights, which every module that includes this file
+// declares (mesh.wgsl, eval.wgsl).
+fn shade(material: Material, p: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
+    let n = safe_normalize(normal);
+    let v = view_vector(u_frame, p);
+    var sum = material.emission.xyz + material.ambient.xyz * u_frame.global_ambient.xyz;
+    for (var i = 0u; i < u_frame.flags.z; i = i + 1u) {
+        sum = sum + light_total(s_lights[i], u_frame, material, p, n, v);
+    }
+    return sum;
 }

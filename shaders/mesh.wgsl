@@ -32,15 +32,6 @@ struct ColorIn {
     @location(0) color: vec3<f32>,
 }
 
-// The unclamped colour: emission + k_a·A + Σ lights, over the lights that exist.
-fn shade(material: Material, p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    var sum = material.emission.xyz + material.ambient.xyz * u_frame.global_ambient.xyz;
-    for (var i = 0u; i < u_frame.flags.z; i = i + 1u) {
-        sum = sum + light_total(s_lights[i], u_frame, material, p, n);
-    }
-    return sum;
-}
-
 fn to_world(vertex: VertexIn, object_index: u32) -> FragmentIn {
     let world = s_objects[object_index].world_from_object * vec4<f32>(vertex.position, 1.0);
     var out: FragmentIn;
