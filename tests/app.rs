@@ -3,7 +3,7 @@
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-use shading_explorer::app::{ExplorerApp, Options};
+use shading_explorer::app::{ExplorerApp, Options, starting_scene};
 use shading_explorer::shading::Model;
 
 /// The app in a wgpu-backed harness; `None` (after saying why) without an adapter, unless
@@ -151,4 +151,32 @@ fn clicking_the_view_inspects_the_surface_point() {
         "the point lies on the unit sphere: {on_sphere}"
     );
     harness.get_by_label_contains("The lighting model at the clicked point");
+}
+
+#[test]
+fn the_saved_state_reopens_and_a_broken_one_falls_back_with_a_note() {
+    let mut saved = shading_explorer::scene::Scene {
+        model: Model::Phong,
+        ..Default::default()
+    };
+    saved.objects.truncate(1);
+    let (scene, note) = starting_scene(None, Some(&saved.to_toml()));
+    assert_eq!(scene, saved, "the last session's scene comes back");
+    assert!(note.is_empty(), "no note: {note}");
+
+    let (scene, note) = starting_scene(None, Some("model = \"gouraud\"\n"));
+    assert_eq!(scene, shading_explorer::scene::Scene::default());
+    assert!(
+        note.contains("saved state could not be read") && note.contains("gouraud") && note.contains("default scene"),
+        "the note says what was wrong: {note}"
+    );
+
+    let missing = std::path::Path::new("no-such-scene.toml");
+    let (scene, note) = starting_scene(Some(missing), Some(&saved.to_toml()));
+    assert_eq!(
+        scene,
+        shading_explorer::scene::Scene::default(),
+        "a --scene file wins over the saved state"
+    );
+    assert!(note.contains("no-such-scene.toml"), "the note names the file: {note}");
 }

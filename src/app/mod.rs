@@ -68,25 +68,35 @@ pub struct ExplorerApp {
     frames: u64,
 }
 
+/// The scene the app opens with, and a note for the user: the `--scene` file if given, else
+/// the saved state of the last session, else the default scene. A file or saved state that
+/// cannot be read gives the default scene and a note saying why.
+#[must_use]
+pub fn starting_scene(file: Option<&std::path::Path>, saved: Option<&str>) -> (Scene, String) {
+    match (file, saved) {
+        (Some(path), _) => scene::load(path).map_or_else(
+            |e| (Scene::default(), format!("{e}; showing the default scene")),
+            |scene| (scene, String::new()),
+        ),
+        (None, Some(text)) => scene::parse(text, "<saved state>").map_or_else(
+            |e| {
+                let note = format!("the saved state could not be read ({e}); showing the default scene");
+                (Scene::default(), note)
+            },
+            |scene| (scene, String::new()),
+        ),
+        (None, None) => (Scene::default(), String::new()),
+    }
+}
+
 impl ExplorerApp {
     /// Builds the app from eframe's creation context.
     #[must_use]
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Self {
-        let mut status = String::new();
         let restored = (!options.ephemeral)
             .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
             .flatten();
-        let scene = match (&options.scene, restored) {
-            (Some(path), _) => scene::load(path).unwrap_or_else(|e| {
-                status = format!("{e}; showing the default scene");
-                Scene::default()
-            }),
-            (None, Some(text)) => scene::parse(&text, "<saved state>").unwrap_or_else(|e| {
-                status = format!("the saved state could not be read ({e}); showing the default scene");
-                Scene::default()
-            }),
-            (None, None) => Scene::default(),
-        };
+        let (scene, mut status) = starting_scene(options.scene.as_deref(), restored.as_deref());
         let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
         if viewport.is_none() {
             status = "no wgpu render state: the viewport cannot draw (is a GPU driver installed?)".to_owned();
