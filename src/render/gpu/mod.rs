@@ -167,6 +167,67 @@ impl<T: bytemuck::Pod + PartialEq> Storage<T> {
     }
 }
 
+/// One [`GpuObject`] per scene object in a uniform buffer, each at its own aligned offset: a
+/// draw binds its object with a dynamic offset, so the shaders read the transform and the
+/// material at one address for every vertex and fragment of the draw. (Read from a storage
+/// array by a flat-interpolated index, lavapipe gathered them lane by lane: frames took 15 %
+/// longer on the plate at level 4, 1280x720.)
+struct ObjectUniforms {
+    buffer: wgpu::Buffer,
+    stride: u64,
+    capacity: usize,
+    contents: Vec<GpuObject>,
+    bytes: Vec<u8>,
+}
+
+impl ObjectUniforms {
+    fn new(device: &wgpu::Device, capacity: usize) -> Self {
+        let alignment = u64::from(device.limits().min_uniform_buffer_offset_alignment);
+        let stride = (size_of::<GpuObject>() as u64).div_ceil(alignment) * alignment;
+        let capacity = capacity.max(1);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("objects"),
+            size: capacity as u64 * stride,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Self {
+            buffer,
+            stride,
+            capacity,
+            contents: Vec::new(),
+            bytes: Vec::new(),
+        }
+    }
+
+    /// The dynamic offset of object `index`.
+    fn offset(&self, index: usize) -> u32 {
+        (index as u64 * self.stride) as u32
+    }
+
+    /// Uploads `items` if they differ from what the buffer holds; returns whether the buffer was replaced.
+    fn update(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, items: &[GpuObject]) -> bool {
+        if items == self.contents.as_slice() {
+            return false;
+        }
+        let grown = items.len() > self.capacity;
+        if grown {
+            *self = Self::new(device, items.len().next_power_of_two());
+        }
+        self.bytes.clear();
+        self.bytes.resize(items.len() * self.stride as usize, 0);
+        for (chunk, item) in self.bytes.chunks_exact_mut(self.stride as usize).zip(items) {
+            chunk[..size_of::<GpuObject>()].copy_from_slice(bytemuck::bytes_of(item));
+        }
+        if !items.is_empty() {
+            queue.write_buffer(&self.buffer, 0, &self.bytes);
+        }
+        self.contents.clear();
+        self.contents.extend_from_slice(items);
+        grown
+    }
+}
+
 /// Pipelines, buffers and cached meshes for drawing scenes.
 pub struct MeshRenderer {
     layout: wgpu::BindGroupLayout,
@@ -175,10 +236,11 @@ pub struct MeshRenderer {
     frame: wgpu::Buffer,
     frame_contents: Option<GpuFrame>,
     lights: Storage<GpuLight>,
-    objects: Storage<GpuObject>,
+    objects: ObjectUniforms,
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
-    draws: Vec<(MeshKey, std::ops::Range<u32>)>,
+    /// The mesh and the object index of each draw of the last prepared frame.
+    draws: Vec<(MeshKey, usize)>,
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
     frequency: ShadingFrequency,
@@ -196,12 +258,12 @@ impl MeshRenderer {
             label: Some("mesh.wgsl"),
             source: wgpu::ShaderSource::Wgsl(mesh_shader_source().into()),
         });
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        let entry = |binding, ty, has_dynamic_offset| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
             ty: wgpu::BindingType::Buffer {
                 ty,
-                has_dynamic_offset: false,
+                has_dynamic_offset,
                 min_binding_size: None,
             },
             count: None,
@@ -209,9 +271,9 @@ impl MeshRenderer {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("mesh bindings"),
             entries: &[
-                entry(0, wgpu::BufferBindingType::Uniform),
-                entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
-                entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(0, wgpu::BufferBindingType::Uniform, false),
+                entry(1, wgpu::BufferBindingType::Storage { read_only: true }, false),
+                entry(2, wgpu::BufferBindingType::Uniform, true),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -267,7 +329,7 @@ impl MeshRenderer {
             mapped_at_creation: false,
         });
         let lights = Storage::new(device, "lights", 8);
-        let objects = Storage::new(device, "objects", 32);
+        let objects = ObjectUniforms::new(device, 32);
         let bind_group = Self::bind(device, &layout, &frame, &lights.buffer, &objects.buffer);
         Self {
             layout,
@@ -310,7 +372,11 @@ impl MeshRenderer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: objects.as_entire_binding(),
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: objects,
+                        offset: 0,
+                        size: wgpu::BufferSize::new(size_of::<GpuObject>() as u64),
+                    }),
                 },
             ],
         })
@@ -348,7 +414,7 @@ impl MeshRenderer {
             self.frame_contents = Some(frame);
         }
         let grown_lights = self.lights.update(device, queue, "lights", &self.scratch_lights);
-        let grown_objects = self.objects.update(device, queue, "objects", &self.scratch_objects);
+        let grown_objects = self.objects.update(device, queue, &self.scratch_objects);
         if grown_lights || grown_objects {
             self.bind_group = Self::bind(
                 device,
@@ -382,11 +448,7 @@ impl MeshRenderer {
                 .or_insert_with(|| upload_mesh(device, scene, index, level));
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
-            let instance = index as u32;
-            match self.draws.last_mut() {
-                Some((last, range)) if *last == key && range.end == instance => range.end += 1,
-                _ => self.draws.push((key, instance..instance + 1)),
-            }
+            self.draws.push((key, index));
         }
         let frame_number = self.frame_number;
         self.meshes
@@ -402,14 +464,18 @@ impl MeshRenderer {
             ShadingFrequency::Fragment => &self.fragment_lit,
             ShadingFrequency::Vertex => &self.vertex_lit,
         });
-        pass.set_bind_group(0, &self.bind_group, &[]);
-        // Objects that share a mesh and sit next to each other in the scene are one instanced
-        // draw; the instance index picks each one's transform and material.
-        for (key, objects) in &self.draws {
+        // One draw per object, its transform and material bound by a dynamic offset; objects
+        // that share a mesh share its buffers, bound again only when the mesh changes.
+        let mut bound: Option<&MeshKey> = None;
+        for (key, index) in &self.draws {
             let Some(mesh) = self.meshes.get(key) else { continue };
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, objects.clone());
+            if bound != Some(key) {
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                bound = Some(key);
+            }
+            pass.set_bind_group(0, &self.bind_group, &[self.objects.offset(*index)]);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
     }
 }
