@@ -18,7 +18,7 @@ use crate::geometry::{SphereNormals, Transform};
 use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer};
 
 /// Where lighting is computed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ShadingFrequency {
     /// Per fragment: interpolated normals, renormalized, lit per pixel.

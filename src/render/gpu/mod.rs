@@ -231,8 +231,14 @@ impl ObjectUniforms {
 /// Pipelines, buffers and cached meshes for drawing scenes.
 pub struct MeshRenderer {
     layout: wgpu::BindGroupLayout,
-    fragment_lit: wgpu::RenderPipeline,
-    vertex_lit: wgpu::RenderPipeline,
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    samples: u32,
+    /// Pipelines built so far, one per specialization (built on first use).
+    pipelines: HashMap<Specialization, wgpu::RenderPipeline>,
+    /// The specialization of the last prepared frame.
+    specialization: Specialization,
     frame: wgpu::Buffer,
     frame_contents: Option<GpuFrame>,
     lights: Storage<GpuLight>,
@@ -243,7 +249,6 @@ pub struct MeshRenderer {
     draws: Vec<(MeshKey, usize)>,
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
-    frequency: ShadingFrequency,
     background: wgpu::Color,
     triangles: usize,
     frame_number: u64,
@@ -281,47 +286,6 @@ impl MeshRenderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = |vs: &str, fs: &str| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(vs),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some(vs),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: 24,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                    })],
-                },
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: None,
-                    ..wgpu::PrimitiveState::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: wgpu::StencilState::default(),
-                    bias: wgpu::DepthBiasState::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: samples,
-                    ..wgpu::MultisampleState::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(fs),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
-                    targets: &[Some(format.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let fragment_lit = pipeline("vs_fragment_lit", "fs_fragment_lit");
-        let vertex_lit = pipeline("vs_vertex_lit", "fs_vertex_lit");
         let frame = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame"),
             size: size_of::<GpuFrame>() as u64,
@@ -333,8 +297,12 @@ impl MeshRenderer {
         let bind_group = Self::bind(device, &layout, &frame, &lights.buffer, &objects.buffer);
         Self {
             layout,
-            fragment_lit,
-            vertex_lit,
+            module,
+            pipeline_layout,
+            format,
+            samples,
+            pipelines: HashMap::new(),
+            specialization: Specialization::default(),
             frame,
             frame_contents: None,
             lights,
@@ -344,7 +312,6 @@ impl MeshRenderer {
             draws: Vec::new(),
             scratch_lights: Vec::new(),
             scratch_objects: Vec::new(),
-            frequency: ShadingFrequency::Fragment,
             background: wgpu::Color::BLACK,
             triangles: 0,
             frame_number: 0,
@@ -453,17 +420,24 @@ impl MeshRenderer {
         let frame_number = self.frame_number;
         self.meshes
             .retain(|_, m| frame_number - m.last_used < MESH_CACHE_FRAMES);
-        self.frequency = scene.shading;
+        self.specialization = Specialization {
+            frequency: scene.shading,
+            flags: [frame.flags[0], frame.flags[1], frame.flags[3]],
+        };
+        let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
+        self.pipelines
+            .entry(self.specialization)
+            .or_insert_with_key(|key| build_pipeline(device, module, layout, format, samples, key));
         let [r, g, b] = scene.background.to_array().map(f64::from);
         self.background = wgpu::Color { r, g, b, a: 1.0 };
     }
 
     /// Records the draws of the last prepared frame.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_pipeline(match self.frequency {
-            ShadingFrequency::Fragment => &self.fragment_lit,
-            ShadingFrequency::Vertex => &self.vertex_lit,
-        });
+        let Some(pipeline) = self.pipelines.get(&self.specialization) else {
+            return;
+        };
+        pass.set_pipeline(pipeline);
         // One draw per object, its transform and material bound by a dynamic offset; objects
         // that share a mesh share its buffers, bound again only when the mesh changes.
         let mut bound: Option<&MeshKey> = None;
@@ -478,6 +452,72 @@ impl MeshRenderer {
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
     }
+}
+
+/// What a mesh pipeline is specialized for: the shading frequency (which entry points) and the
+/// model, convention and viewer flags of `GpuFrame` (the WGSL override constants MODEL,
+/// CONVENTION and VIEWER), so the shader's branches on them fold away.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+struct Specialization {
+    frequency: ShadingFrequency,
+    flags: [u32; 3],
+}
+
+fn build_pipeline(
+    device: &wgpu::Device,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    samples: u32,
+    key: &Specialization,
+) -> wgpu::RenderPipeline {
+    let (vs, fs) = match key.frequency {
+        ShadingFrequency::Fragment => ("vs_fragment_lit", "fs_fragment_lit"),
+        ShadingFrequency::Vertex => ("vs_vertex_lit", "fs_vertex_lit"),
+    };
+    let [model, convention, viewer] = key.flags.map(f64::from);
+    let constants = [("MODEL", model), ("CONVENTION", convention), ("VIEWER", viewer)];
+    let options = wgpu::PipelineCompilationOptions {
+        constants: &constants,
+        ..wgpu::PipelineCompilationOptions::default()
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(vs),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vs),
+            compilation_options: options.clone(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: 24,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..wgpu::PrimitiveState::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            ..wgpu::MultisampleState::default()
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fs),
+            compilation_options: options,
+            targets: &[Some(format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 fn upload_mesh(device: &wgpu::Device, scene: &Scene, index: usize, level: u32) -> GpuMesh {
