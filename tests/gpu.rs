@@ -266,6 +266,20 @@ fn one_object_scene(shape: Shape, model: Model, shading: ShadingFrequency) -> Sc
     scene
 }
 
+/// The scene in the lecture's convention with a local viewer, or in OpenGL's with an infinite
+/// viewer; the light's distance term and ambient part make the convention show.
+fn with_conventions(mut scene: Scene, opengl: bool) -> Scene {
+    for light in &mut scene.lights {
+        light.attenuation = Vec3::new(1.0, 0.2, 0.05);
+        light.ambient = Vec3::splat(0.4);
+    }
+    if opengl {
+        scene.convention = Convention::OpenGl;
+        scene.viewer = scene::ViewerMode::Infinite;
+    }
+    scene
+}
+
 #[test]
 fn gpu_renders_match_cpu_renders() {
     let Some(mut gpu) = gpu(Offscreen::new) else { return };
@@ -273,36 +287,55 @@ fn gpu_renders_match_cpu_renders() {
     for shape in [Shape::Sphere, Shape::Teapot] {
         for model in [Model::Phong, Model::Blinn] {
             for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
-                let scene = one_object_scene(shape, model, shading);
-                let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
-                let image = gpu.render(&scene, w, h).expect("GPU render");
-                let (mut within_one, mut interior, mut worst_interior) = (0, 0, 0u8);
-                for y in 0..h {
-                    for x in 0..w {
-                        let (c, g) = (cpu.pixel(x, y), image.get_pixel(x, y).0);
-                        let d = (0..3).map(|k| c[k].abs_diff(g[k])).max().unwrap_or(0);
-                        within_one += usize::from(d <= 1);
-                        if !silhouette(&cpu, x, y) {
-                            interior += 1;
-                            worst_interior = worst_interior.max(d);
-                        }
-                    }
+                let lecture = cpu_render(
+                    &with_conventions(one_object_scene(shape, model, shading), false),
+                    w,
+                    h,
+                    SphereMode::Tessellated,
+                );
+                for opengl in [false, true] {
+                    let scene = with_conventions(one_object_scene(shape, model, shading), opengl);
+                    let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+                    let what = format!("{shape:?} {model:?} {shading:?} OpenGL/infinite {opengl}");
+                    assert_eq!(
+                        cpu.pixels != lecture.pixels,
+                        opengl,
+                        "{what}: the conventions and viewers must give different pictures"
+                    );
+                    compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), &what);
                 }
-                let share = within_one as f64 / f64::from(w * h);
-                let what = format!("{shape:?} {model:?} {shading:?}");
-                assert!(
-                    share >= 0.995,
-                    "{what}: only {:.3}% of pixels within 1/255",
-                    100.0 * share
-                );
-                assert!(
-                    worst_interior <= 3,
-                    "{what}: an interior pixel is off by {worst_interior}/255"
-                );
-                assert!(interior > 2000, "{what}: the object covers the image");
             }
         }
     }
+}
+
+/// At least 99.5 % of pixels within 1/255 per channel, none off by more than 3/255 away from
+/// silhouettes, and the object covering the image.
+fn compare_with_cpu(cpu: &Frame, image: &image::RgbaImage, what: &str) {
+    let (w, h) = image.dimensions();
+    let (mut within_one, mut interior, mut worst_interior) = (0, 0, 0u8);
+    for y in 0..h {
+        for x in 0..w {
+            let (c, g) = (cpu.pixel(x, y), image.get_pixel(x, y).0);
+            let d = (0..3).map(|k| c[k].abs_diff(g[k])).max().unwrap_or(0);
+            within_one += usize::from(d <= 1);
+            if !silhouette(cpu, x, y) {
+                interior += 1;
+                worst_interior = worst_interior.max(d);
+            }
+        }
+    }
+    let share = within_one as f64 / f64::from(w * h);
+    assert!(
+        share >= 0.995,
+        "{what}: only {:.3}% of pixels within 1/255",
+        100.0 * share
+    );
+    assert!(
+        worst_interior <= 3,
+        "{what}: an interior pixel is off by {worst_interior}/255"
+    );
+    assert!(interior > 2000, "{what}: the object covers the image");
 }
 
 #[test]
