@@ -42,8 +42,9 @@ const MAX_ATTENUATION: f32 = 1.0e6;
 
 // Pipeline-overridable specializations. 0 or 1 fixes the model (Phong, Blinn), the convention
 // (lecture, OpenGL) or the viewer (infinite, local) for a pipeline, so the branches on it fold
-// away (the mesh pipelines: 16 % fewer instructions per frame on lavapipe); 2, the default,
-// reads Frame.flags at run time (the compute shader, which evaluates every combination).
+// away (the mesh pipelines: 16 % fewer instructions per frame for the plate at level 4 on
+// lavapipe); 2, the default, reads Frame.flags at run time (the compute shader, which
+// evaluates every combination).
 override MODEL: u32 = 2u;
 override CONVENTION: u32 = 2u;
 override VIEWER: u32 = 2u;
