@@ -158,29 +158,46 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
     rgb_ui(ui, "background", &mut scene.background);
 }
 
+/// "Add" (up to `max` items; selects the new one) and "Remove" (the selected one) buttons for a
+/// list, and `selected` kept inside it.
+fn add_remove_ui<T>(
+    ui: &mut egui::Ui,
+    items: &mut Vec<T>,
+    selected: &mut usize,
+    max: usize,
+    add_label: &str,
+    new_item: impl FnOnce() -> T,
+) {
+    if ui
+        .add_enabled(items.len() < max, egui::Button::new(add_label))
+        .clicked()
+    {
+        items.push(new_item());
+        *selected = items.len() - 1;
+    }
+    if ui.add_enabled(!items.is_empty(), egui::Button::new("Remove")).clicked() {
+        items.remove((*selected).min(items.len() - 1));
+        *selected = selected.saturating_sub(1);
+    }
+    *selected = (*selected).min(items.len().saturating_sub(1));
+}
+
 fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     let scene = &mut app.scene;
     ui.horizontal(|ui| {
         ui.strong(format!("Lights ({})", scene.lights.len()));
-        if ui
-            .add_enabled(scene.lights.len() < MAX_LIGHTS, egui::Button::new("Add"))
-            .clicked()
-        {
-            scene.lights.push(LightSpec::point(Vec3::new(-4.0, 3.0, 4.0)));
-            app.selected_light = scene.lights.len() - 1;
-        }
-        if ui
-            .add_enabled(!scene.lights.is_empty(), egui::Button::new("Remove"))
-            .clicked()
-        {
-            scene.lights.remove(app.selected_light.min(scene.lights.len() - 1));
-            app.selected_light = app.selected_light.saturating_sub(1);
-        }
+        add_remove_ui(
+            ui,
+            &mut scene.lights,
+            &mut app.selected_light,
+            MAX_LIGHTS,
+            "Add",
+            || LightSpec::point(Vec3::new(-4.0, 3.0, 4.0)),
+        );
     });
     if scene.lights.is_empty() {
         return;
     }
-    app.selected_light = app.selected_light.min(scene.lights.len() - 1);
     ui.horizontal_wrapped(|ui| {
         for i in 0..scene.lights.len() {
             ui.selectable_value(&mut app.selected_light, i, format!("light {i}"));
@@ -295,25 +312,18 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     });
     let scene = &mut app.scene;
     ui.horizontal(|ui| {
-        if ui
-            .add_enabled(scene.objects.len() < MAX_OBJECTS, egui::Button::new("Add sphere"))
-            .clicked()
-        {
-            scene.objects.push(ObjectSpec::default());
-            app.selected_object = scene.objects.len() - 1;
-        }
-        if ui
-            .add_enabled(!scene.objects.is_empty(), egui::Button::new("Remove"))
-            .clicked()
-        {
-            scene.objects.remove(app.selected_object.min(scene.objects.len() - 1));
-            app.selected_object = app.selected_object.saturating_sub(1);
-        }
+        add_remove_ui(
+            ui,
+            &mut scene.objects,
+            &mut app.selected_object,
+            MAX_OBJECTS,
+            "Add sphere",
+            ObjectSpec::default,
+        );
     });
     if scene.objects.is_empty() {
         return;
     }
-    app.selected_object = app.selected_object.min(scene.objects.len() - 1);
     egui::ComboBox::from_label("object")
         .selected_text(object_name(&scene.objects[app.selected_object], app.selected_object))
         .show_ui(ui, |ui| {

@@ -59,7 +59,7 @@ pub struct CompareWindow {
     pub varies: String,
     /// Where "Save" writes the grid.
     pub path: String,
-    grid: Option<(image::RgbImage, egui::TextureHandle)>,
+    grid: Option<(image::RgbaImage, egui::TextureHandle)>,
     message: String,
 }
 
@@ -98,8 +98,7 @@ impl CompareWindow {
                     if ui.add_enabled(self.grid.is_some(), egui::Button::new("Save")).clicked()
                         && let Some((grid, _)) = &self.grid
                     {
-                        let rgba = image::DynamicImage::ImageRgb8(grid.clone()).to_rgba8();
-                        self.message = match crate::cli::write_png(&rgba, std::path::Path::new(&self.path)) {
+                        self.message = match crate::cli::write_png(grid, std::path::Path::new(&self.path)) {
                             Ok(()) => format!("wrote {}", self.path),
                             Err(e) => format!("{e:#}"),
                         };
@@ -131,13 +130,13 @@ impl CompareWindow {
         let captions: Vec<String> = cells.into_iter().map(|(_, c)| c).collect();
         let grid = grid_image(&images, &captions, columns, &heading(scene, "current scene", &varies))?;
         let size = [grid.width() as usize, grid.height() as usize];
-        let rgba = image::DynamicImage::ImageRgb8(grid.clone()).to_rgba8();
+        let rgba = image::DynamicImage::ImageRgb8(grid).to_rgba8();
         let texture = ctx.load_texture(
             "compare grid",
             egui::ColorImage::from_rgba_unmultiplied(size, rgba.as_raw()),
             egui::TextureOptions::LINEAR,
         );
-        self.grid = Some((grid, texture));
+        self.grid = Some((rgba, texture));
         Ok(())
     }
 }

@@ -215,7 +215,7 @@ pub fn auto_bands(scene: &Scene, material: &Material, faceted: bool, pixels: f32
 /// against the clip-space frustum of its bounding box corners).
 #[must_use]
 pub fn in_view(view: &View, centre: Vec3, radius: f32) -> bool {
-    let corners = (0..8).map(|k| {
+    let clips: [Vec4; 8] = std::array::from_fn(|k| {
         let sign = Vec3::new(
             if k & 1 == 0 { -1.0 } else { 1.0 },
             if k & 2 == 0 { -1.0 } else { 1.0 },
@@ -223,7 +223,6 @@ pub fn in_view(view: &View, centre: Vec3, radius: f32) -> bool {
         );
         view.clip(centre + radius * sign)
     });
-    let clips: Vec<Vec4> = corners.collect();
     let outside = |test: fn(&Vec4) -> bool| clips.iter().all(test);
     !(outside(|c| c.x > c.w)
         || outside(|c| c.x < -c.w)
