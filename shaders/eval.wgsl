@@ -19,3 +19,33 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
     let n = s_inputs[2u * i + 1u].xyz;
     s_outputs[i] = vec4<f32>(shade(s_material, p, n), 1.0);
 }
+
+// The exact surface points of a buffer of cases: the GPU side of the surface parity test.
+// Prefixed with surface.wgsl too, so it runs the same functions as fs_fragment_exact.
+@group(0) @binding(5) var<storage, read> s_patches: array<vec4<f32>>;
+// Three vec4 per case: o (xyz; w: patch index, or −1 for the unit sphere), d (xyz), seed (xy).
+@group(0) @binding(6) var<storage, read> s_cases: array<vec4<f32>>;
+// Two vec4 per case: the point (w = 0 where the ray misses the sphere) and its normal.
+@group(0) @binding(7) var<storage, read_write> s_points: array<vec4<f32>>;
+
+@compute @workgroup_size(64)
+fn cs_exact_point(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    if 2u * i >= arrayLength(&s_points) {
+        return;
+    }
+    let o = s_cases[3u * i];
+    let d = s_cases[3u * i + 1u].xyz;
+    let seed = s_cases[3u * i + 2u].xy;
+    var point: SurfacePoint;
+    var hit = 1.0;
+    if o.w < 0.0 {
+        let sphere = exact_sphere_point(o.xyz, d);
+        point = sphere.point;
+        hit = select(0.0, 1.0, sphere.hit);
+    } else {
+        point = exact_patch_point(u32(o.w), o.xyz, d, seed, 1.0);
+    }
+    s_points[2u * i] = vec4<f32>(point.position, hit);
+    s_points[2u * i + 1u] = vec4<f32>(point.normal, 0.0);
+}

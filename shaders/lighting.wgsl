@@ -36,6 +36,10 @@ struct Frame {
     // x: model (0 Phong, 1 Blinn), y: convention (0 lecture, 1 OpenGL), z: light count,
     // w: viewer (0 infinite, 1 local).
     flags: vec4<u32>,
+    // xyz: the eye; w: 1 perspective, 0 orthographic (view rays for exact surfaces).
+    eye: vec4<f32>,
+    // The unit view direction (the orthographic view ray).
+    forward: vec4<f32>,
 }
 
 const MAX_ATTENUATION: f32 = 1.0e6;

@@ -1,22 +1,33 @@
-// The mesh pipeline: lighting per vertex (Gouraud) or per fragment (interpolated normals,
-// renormalized). Prefixed with lighting.wgsl when the module is built.
+// The mesh pipeline: lighting per vertex (Gouraud), per fragment with interpolated normals
+// (renormalized), or per fragment on the exact surface (normals = "exact": the point where the
+// fragment's view ray meets the sphere or the patch). Prefixed with lighting.wgsl and
+// surface.wgsl when the module is built.
 
 // Keep in sync with GpuObject in src/render/gpu/layout.rs.
 struct Object {
     world_from_object: mat4x4<f32>,
     // The inverse transpose of world_from_object's upper 3×3, in the upper 3×3.
     normal_matrix: mat4x4<f32>,
+    // The inverse of world_from_object.
+    object_from_world: mat4x4<f32>,
     material: Material,
 }
+
+// +1 where ∂p/∂u × ∂p/∂v points out of the teapot (TEAPOT_OUTWARD).
+const TEAPOT_OUTWARD: f32 = 1.0;
 
 @group(0) @binding(0) var<uniform> u_frame: Frame;
 @group(0) @binding(1) var<storage, read> s_lights: array<Light>;
 // The object of this draw (a dynamic offset picks it).
 @group(0) @binding(2) var<uniform> u_object: Object;
+// The teapot's 32 patches, 16 control points each (object space).
+@group(0) @binding(3) var<storage, read> s_patches: array<vec4<f32>>;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    // (u, v, patch) on the teapot; zero elsewhere.
+    @location(2) surface: vec3<f32>,
 }
 
 // Per-fragment lighting: what gets interpolated (the normal is renormalized by `shade`).
@@ -24,6 +35,7 @@ struct FragmentIn {
     @builtin(position) clip: vec4<f32>,
     @location(0) world_position: vec3<f32>,
     @location(1) world_normal: vec3<f32>,
+    @location(2) surface: vec3<f32>,
 }
 
 // Per-vertex (Gouraud) lighting: only the colour is interpolated.
@@ -39,7 +51,23 @@ fn to_world(vertex: VertexIn) -> FragmentIn {
     out.world_position = world.xyz;
     let n = safe_normalize((u_object.normal_matrix * vec4<f32>(vertex.normal, 0.0)).xyz);
     out.world_normal = select(vertex.normal, n.xyz, n.w != 0.0);
+    out.surface = vertex.surface;
     return out;
+}
+
+// The view ray's direction through the world point p (View::ray_direction).
+fn ray_direction(p: vec3<f32>) -> vec3<f32> {
+    if u_frame.eye.w == 1.0 {
+        return p - u_frame.eye.xyz;
+    }
+    return u_frame.forward.xyz;
+}
+
+// World point and normal of an object-space surface point.
+fn to_world_point(point: SurfacePoint) -> SurfacePoint {
+    let position = (u_object.world_from_object * vec4<f32>(point.position, 1.0)).xyz;
+    let normal = (u_object.normal_matrix * vec4<f32>(point.normal, 0.0)).xyz;
+    return SurfacePoint(position, normal);
 }
 
 @vertex
@@ -58,6 +86,39 @@ fn vs_vertex_lit(vertex: VertexIn) -> ColorIn {
 fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
     let c = shade(u_object.material, in.world_position, in.world_normal);
     return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+}
+
+// The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
+// interpolated (u, v) (ExactSurface::point in src/render/mod.rs).
+@fragment
+fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
+    let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
+    let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
+    let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
+    let point = to_world_point(exact_patch_point(patch_index, o, d, in.surface.xy, TEAPOT_OUTWARD));
+    let c = shade(u_object.material, point.position, point.normal);
+    return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+}
+
+struct CastOut {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+// The exact sphere ray-cast on its hull: the fragment's view ray against the unit sphere in
+// object space; misses are discarded, hits shaded and written at their own depth.
+@fragment
+fn fs_sphere_cast(in: FragmentIn) -> CastOut {
+    let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
+    let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
+    let hit = exact_sphere_point(o, d);
+    if !hit.hit {
+        discard;
+    }
+    let point = to_world_point(hit.point);
+    let clip = u_frame.clip_from_world * vec4<f32>(point.position, 1.0);
+    let c = shade(u_object.material, point.position, point.normal);
+    return CastOut(vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0), clip.z / clip.w);
 }
 
 @fragment

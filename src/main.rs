@@ -17,6 +17,9 @@ struct Cli {
     /// Write a screenshot of the app's viewport to this PNG after the first frames, then exit.
     #[arg(long)]
     screenshot: Option<std::path::PathBuf>,
+    /// Log every picture the app's viewport shows to this file (time, draft or full, size, ms).
+    #[arg(long)]
+    frame_log: Option<std::path::PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
         None => shading_explorer::app::run(shading_explorer::app::Options {
             scene: args.scene.clone(),
             screenshot: args.screenshot.clone(),
+            frame_log: args.frame_log.clone(),
             ..shading_explorer::app::Options::default()
         })
         .map(|()| String::new()),

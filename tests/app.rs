@@ -3,7 +3,7 @@
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-use shading_explorer::app::{ExplorerApp, Options, starting_scene};
+use shading_explorer::app::{ExplorerApp, Options, Quality, starting_scene};
 use shading_explorer::shading::Model;
 
 /// The app in a wgpu-backed harness; `None` (after saying why) without an adapter, unless
@@ -33,20 +33,47 @@ fn harness() -> Option<Harness<'static, ExplorerApp>> {
     )
 }
 
-/// The model flag the renderer last uploaded (0 Phong, 1 Blinn).
+/// Runs frames until the viewport's drawing threads have delivered the full-quality picture of
+/// the current scene (they draw on threads of their own; 180 s at most).
+fn settle(harness: &mut Harness<'static, ExplorerApp>) {
+    let start = std::time::Instant::now();
+    loop {
+        harness.run();
+        let app = harness.state();
+        let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
+        if !viewport.busy() && viewport.showing(&app.scene) == Some((Quality::Full, true)) {
+            return;
+        }
+        assert!(
+            start.elapsed().as_secs() < 180,
+            "the viewport never drew the scene: busy {}, showing {:?}",
+            viewport.busy(),
+            viewport.showing(&app.scene)
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// The object uniforms behind the picture on show.
+fn uploaded_objects(app: &ExplorerApp) -> Vec<shading_explorer::render::gpu::layout::GpuObject> {
+    let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
+    viewport.uploaded().expect("a picture is on show").1.to_vec()
+}
+
+/// The model flag behind the picture on show (0 Phong, 1 Blinn).
 fn uploaded_model(app: &ExplorerApp) -> u32 {
     let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
-    viewport.renderer().uploaded().0.expect("a frame was drawn").flags[0]
+    viewport.uploaded().and_then(|u| u.0).expect("a frame was drawn").flags[0]
 }
 
 #[test]
 fn switching_the_model_reaches_the_renderer() {
     let Some(mut harness) = harness() else { return };
-    harness.run();
+    settle(&mut harness);
     assert_eq!(harness.state().scene.model, Model::Blinn);
     assert_eq!(uploaded_model(harness.state()), 1);
     harness.get_by_label("Phong (v·r)^α").click();
-    harness.run();
+    settle(&mut harness);
     assert_eq!(harness.state().scene.model, Model::Phong);
     assert_eq!(uploaded_model(harness.state()), 0);
 }
@@ -58,7 +85,7 @@ fn moving_the_shininess_slider_changes_alpha_and_uniforms() {
     harness
         .get_by_role_and_label(Role::Slider, "α")
         .set_value_accesskit(500.0);
-    harness.run();
+    settle(&mut harness);
     let app = harness.state();
     let material = app.scene.objects[0].material();
     assert!((material.shininess - 500.0).abs() < 1.0, "α = {}", material.shininess);
@@ -66,7 +93,7 @@ fn moving_the_shininess_slider_changes_alpha_and_uniforms() {
         (material.halfway_exponent - 4.0 * material.shininess).abs() < 1e-3,
         "β follows 4α while linked"
     );
-    let objects = app.viewport.as_ref().expect("viewport").renderer().uploaded().2;
+    let objects = uploaded_objects(app);
     assert!(
         (objects[0].material.exponents[0] - material.shininess).abs() < 1e-3,
         "uniform α"
@@ -80,12 +107,12 @@ fn choosing_a_preset_sets_the_material() {
     harness.get_by_role_and_label(Role::ComboBox, "preset").click();
     harness.run();
     harness.get_by_label("ruby").click();
-    harness.run();
+    settle(&mut harness);
     let app = harness.state();
     assert_eq!(app.scene.objects[0].material.preset.as_deref(), Some("ruby"));
     let ruby = shading_explorer::scene::preset_material("ruby").expect("known");
     assert_eq!(app.scene.objects[0].material(), ruby);
-    let objects = app.viewport.as_ref().expect("viewport").renderer().uploaded().2;
+    let objects = uploaded_objects(app);
     assert!((objects[0].material.diffuse[0] - 0.61424).abs() < 1e-6, "uniform k_d");
 }
 

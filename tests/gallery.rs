@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use shading_explorer::analysis::{ground_truth, measure};
-use shading_explorer::geometry::SphereNormals;
+use shading_explorer::geometry::NormalMethod;
 use shading_explorer::render::cpu::{Frame, SphereMode, render};
 use shading_explorer::render::gpu::Offscreen;
 use shading_explorer::render::to_rgba8;
@@ -154,7 +154,7 @@ fn exponent_ten_thousand_is_a_finite_pinpoint() {
 fn parametric_poles_match_gradient_normals() {
     let scene = gallery("parametric-poles");
     let mut gradient = scene.clone();
-    gradient.objects[0].normals = SphereNormals::Gradient;
+    gradient.objects[0].normals = NormalMethod::Gradient;
     let (a, b) = (cpu(&scene), cpu(&gradient));
     let worst = a
         .pixels
@@ -235,11 +235,13 @@ fn plain_normal_matrix_is_wrong_under_nonuniform_scale() {
     let mut right = scene.clone();
     right.objects[1].normal_matrix = NormalMatrix::InverseTranspose;
     let (wrong, fixed) = (cpu(&scene), cpu(&right));
-    let differ = |half: std::ops::Range<u32>| {
-        half.flat_map(|x| (0..SIZE.1).map(move |y| (x, y)))
+    let differ = |object: u32| {
+        (0..SIZE.0)
+            .flat_map(|x| (0..SIZE.1).map(move |y| (x, y)))
+            .filter(|&(x, y)| fixed.objects[(y * SIZE.0 + x) as usize] == object)
             .filter(|&(x, y)| (0..3).any(|k| wrong.pixel(x, y)[k].abs_diff(fixed.pixel(x, y)[k]) > 10))
             .count()
     };
-    assert_eq!(differ(0..SIZE.0 / 2), 0, "the left ellipsoid is the same");
-    assert!(differ(SIZE.0 / 2..SIZE.0) > 300, "the right one is visibly wrong");
+    assert_eq!(differ(0), 0, "the left ellipsoid is the same");
+    assert!(differ(1) > 300, "the right one is visibly wrong");
 }

@@ -5,10 +5,15 @@
 //! (set by .ci/run), which makes a missing adapter a failure.
 
 use glam::Vec3;
+use shading_explorer::geometry::{
+    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, NormalMethod, TEAPOT_OUTWARD, exact_patch_point,
+    exact_sphere_point, ray_patch, teapot_patches,
+};
 use shading_explorer::render::cpu::{Frame, SphereMode, render as cpu_render};
-use shading_explorer::render::gpu::compute::Evaluator;
+use shading_explorer::render::gpu::compute::ExactCase;
+use shading_explorer::render::gpu::compute::{Evaluator, eval_shader_source};
 use shading_explorer::render::gpu::layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject};
-use shading_explorer::render::gpu::{EVAL_WGSL, GpuContext, LIGHTING_WGSL, Offscreen, mesh_shader_source};
+use shading_explorer::render::gpu::{GpuContext, Offscreen, mesh_shader_source};
 use shading_explorer::scene::{
     self, LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Shape, Tessellation,
 };
@@ -54,7 +59,7 @@ type RustLayout<'a> = (&'a str, usize, Vec<(&'a str, usize)>);
 fn gpu_layout_matches_wgsl() {
     use std::mem::{offset_of, size_of};
     let module = naga::front::wgsl::parse_str(&mesh_shader_source()).expect("mesh shader parses");
-    naga::front::wgsl::parse_str(&format!("{LIGHTING_WGSL}\n{EVAL_WGSL}")).expect("eval shader parses");
+    naga::front::wgsl::parse_str(&eval_shader_source()).expect("eval shader parses");
     let cases: [RustLayout<'_>; 4] = [
         (
             "Light",
@@ -86,6 +91,8 @@ fn gpu_layout_matches_wgsl() {
                 ("viewer", offset_of!(GpuFrame, viewer)),
                 ("global_ambient", offset_of!(GpuFrame, global_ambient)),
                 ("flags", offset_of!(GpuFrame, flags)),
+                ("eye", offset_of!(GpuFrame, eye)),
+                ("forward", offset_of!(GpuFrame, forward)),
             ],
         ),
         (
@@ -94,6 +101,7 @@ fn gpu_layout_matches_wgsl() {
             vec![
                 ("world_from_object", offset_of!(GpuObject, world_from_object)),
                 ("normal_matrix", offset_of!(GpuObject, normal_matrix)),
+                ("object_from_world", offset_of!(GpuObject, object_from_world)),
                 ("material", offset_of!(GpuObject, material)),
             ],
         ),
@@ -228,6 +236,119 @@ fn compute_shader_matches_core_on_ten_thousand_cases() {
     eprintln!("{total} cases: worst clamped difference {worst_clamped:e}, worst relative {worst_relative:e}");
 }
 
+/// Chord points near each surface and view directions toward it, with the failure cases of the
+/// solve: seeds on collapsed edges and outside the patch, rays grazing or along the surface,
+/// zero directions, points outside the sphere.
+fn exact_cases(rng: &mut Rng) -> Vec<ExactCase> {
+    let patches = teapot_patches();
+    let mut cases = Vec::new();
+    for k in 0..4000 {
+        let patch = k % patches.len();
+        let seed = glam::Vec2::new(rng.range(-0.05, 1.05), rng.range(-0.05, 1.05));
+        let on = patches[patch]
+            .evaluate(seed.x.clamp(0.0, 1.0), seed.y.clamp(0.0, 1.0))
+            .p;
+        let o = on + rng.vec(-0.02, 0.02);
+        let d = match k % 50 {
+            0 => Vec3::ZERO,
+            1 => patches[patch].evaluate(0.5, 0.5).du,
+            _ => rng.vec(-1.0, 1.0),
+        };
+        let seed = match k % 37 {
+            0 => glam::Vec2::new(seed.x, 0.0),
+            1 => glam::Vec2::new(1.0, seed.y),
+            _ => seed,
+        };
+        cases.push(ExactCase::Patch { patch, o, d, seed });
+    }
+    for k in 0..2000 {
+        let o = rng.vec(-1.0, 1.0) * if k % 10 == 0 { 2.0 } else { 0.99 };
+        let d = if k % 97 == 0 { Vec3::ZERO } else { rng.vec(-1.0, 1.0) };
+        cases.push(ExactCase::Sphere { o, d });
+    }
+    cases
+}
+
+/// Whether f32 rounding may carry the GPU's answer away from the Rust one: a patch solve that
+/// ends within a factor of 2 of the convergence tolerance (falling back to the seed or not), a
+/// ray within 0.2 of tangent to the patch at the seed (the Jacobian is ill-conditioned there:
+/// the outline), or a ray that passes within 1e-4 of the sphere's outline (hit or miss).
+fn borderline(case: &ExactCase) -> bool {
+    let (patch, o, d, seed) = match *case {
+        ExactCase::Sphere { o, d } => {
+            let closest = (o - o.dot(d) / d.length_squared().max(1e-30) * d).length();
+            return (closest - 1.0).abs() < 1e-4;
+        }
+        ExactCase::Patch { patch, o, d, seed } => (patch, o, d, seed),
+    };
+    let patch = &teapot_patches()[patch];
+    let seed = seed.clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
+    let normal = exact_patch_point(patch, o, d, seed, TEAPOT_OUTWARD).normal;
+    let grazing = normal.dot(d.normalize_or_zero()).abs() < 0.2;
+    let solved = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS);
+    grazing
+        || solved.is_some_and(|(_, r)| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
+}
+
+/// Largest difference of a unit normal component: the points agree to 1e-5 (measured 5e-7),
+/// the normals to 1e-4 (measured 7e-5), since the cross product of the partials magnifies
+/// their rounding where they are short, near a patch's corners.
+const NORMAL_TOLERANCE: f32 = 1e-4;
+
+#[test]
+fn exact_surface_shader_matches_geometry() {
+    let Some(context) = gpu(GpuContext::new) else { return };
+    let evaluator = Evaluator::new(&context);
+    let cases = exact_cases(&mut Rng(0x0dd_ba11_5eed_cafe));
+    let gpu = evaluator.exact_points(&context, &cases).expect("GPU evaluation");
+    let (mut worst, mut worst_normal, mut skipped) = (0.0f32, 0.0f32, 0);
+    for (case, g) in cases.iter().zip(&gpu) {
+        let cpu = match *case {
+            ExactCase::Sphere { o, d } => exact_sphere_point(o, d),
+            ExactCase::Patch { patch, o, d, seed } => {
+                Some(exact_patch_point(&teapot_patches()[patch], o, d, seed, TEAPOT_OUTWARD))
+            }
+        };
+        if let Some(g) = g {
+            assert!(g.position.is_finite() && g.normal.is_finite(), "{case:?}: GPU {g:?}");
+            assert!(
+                (g.normal.length() - 1.0).abs() < 1e-4,
+                "{case:?}: GPU normal {}",
+                g.normal
+            );
+        }
+        if borderline(case) {
+            skipped += 1;
+            continue;
+        }
+        let (Some(cpu), Some(g)) = (cpu, g) else {
+            assert_eq!(
+                cpu.is_some(),
+                g.is_some(),
+                "{case:?}: hit on one side only: {cpu:?} {g:?}"
+            );
+            continue;
+        };
+        let position = (g.position - cpu.position).abs().max_element();
+        let normal = (g.normal - cpu.normal).abs().max_element();
+        worst = worst.max(position);
+        worst_normal = worst_normal.max(normal);
+        assert!(
+            position <= 1e-5 && normal <= NORMAL_TOLERANCE,
+            "{case:?}: GPU {g:?} against geometry {cpu:?} (point {position:e}, normal {normal:e})"
+        );
+    }
+    assert!(
+        skipped < cases.len() / 5,
+        "{skipped} borderline cases of {}",
+        cases.len()
+    );
+    eprintln!(
+        "{} cases ({skipped} borderline): worst point difference {worst:e}, normal {worst_normal:e}",
+        cases.len()
+    );
+}
+
 /// Largest depth step between neighbours on one smooth surface (normalized device depth).
 const DEPTH_STEP: f32 = 2e-3;
 
@@ -284,19 +405,24 @@ fn with_conventions(mut scene: Scene, opengl: bool) -> Scene {
 fn gpu_renders_match_cpu_renders() {
     let Some(mut gpu) = gpu(Offscreen::new) else { return };
     let (w, h) = (160, 120);
-    for shape in [Shape::Sphere, Shape::Teapot] {
+    let cases = [Shape::Sphere, Shape::Teapot].into_iter().flat_map(|shape| {
+        [NormalMethod::Exact, NormalMethod::Gradient]
+            .into_iter()
+            .map(move |normals| (shape, normals))
+    });
+    for (shape, normals) in cases {
         for model in [Model::Phong, Model::Blinn] {
             for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
-                let lecture = cpu_render(
-                    &with_conventions(one_object_scene(shape, model, shading), false),
-                    w,
-                    h,
-                    SphereMode::Tessellated,
-                );
+                let make = |opengl| {
+                    let mut scene = with_conventions(one_object_scene(shape, model, shading), opengl);
+                    scene.objects[0].normals = normals;
+                    scene
+                };
+                let lecture = cpu_render(&make(false), w, h, SphereMode::Tessellated);
                 for opengl in [false, true] {
-                    let scene = with_conventions(one_object_scene(shape, model, shading), opengl);
+                    let scene = make(opengl);
                     let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
-                    let what = format!("{shape:?} {model:?} {shading:?} OpenGL/infinite {opengl}");
+                    let what = format!("{shape:?} {normals:?} {model:?} {shading:?} OpenGL/infinite {opengl}");
                     assert_eq!(
                         cpu.pixels != lecture.pixels,
                         opengl,

@@ -6,7 +6,7 @@ use std::time::Instant;
 use plotters::prelude::*;
 
 use super::{ErrorStats, font, ground_truth, measure};
-use crate::geometry::SphereNormals;
+use crate::geometry::NormalMethod;
 use crate::render::cpu::{SphereMode, render};
 use crate::render::gpu::{Offscreen, Timing};
 use crate::render::{View, draw_objects, tessellation_level};
@@ -24,7 +24,7 @@ pub struct Method {
     /// Per vertex or per fragment.
     pub shading: ShadingFrequency,
     /// Sphere normals (the scene's own when it has no sphere).
-    pub normals: SphereNormals,
+    pub normals: NormalMethod,
 }
 
 impl Method {
@@ -86,15 +86,15 @@ pub fn configure(scene: &Scene, method: Method, level: Option<u32>) -> Scene {
 #[must_use]
 pub fn methods(scene: &Scene) -> Vec<Method> {
     let spheres = scene.objects.iter().any(|o| o.shape == Shape::Sphere);
-    let normals: &[SphereNormals] = if spheres {
+    let normals: &[NormalMethod] = if spheres {
         &[
-            SphereNormals::Gradient,
-            SphereNormals::Parametric,
-            SphereNormals::Averaged,
-            SphereNormals::Face,
+            NormalMethod::Gradient,
+            NormalMethod::Parametric,
+            NormalMethod::Averaged,
+            NormalMethod::Face,
         ]
     } else {
-        &[SphereNormals::Gradient]
+        &[NormalMethod::Gradient]
     };
     let mut out = Vec::new();
     for model in [Model::Phong, Model::Blinn] {

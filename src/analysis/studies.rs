@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use super::chart::{LEVELS, Series, draw_log_chart};
 use super::{ground_truth, measure};
-use crate::geometry::{SphereNormals, sphere, sphere_derivatives};
+use crate::geometry::{NormalMethod, sphere, sphere_derivatives};
 use crate::render::cpu::{SphereMode, render};
 use crate::scene::{LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Tessellation, ViewerMode};
 use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer, shade};
@@ -125,7 +125,7 @@ pub fn beta_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), String>
 }
 
 /// Largest angle (radians) between mesh normals and the exact normal p, and the mean.
-fn normal_errors(bands: u32, method: SphereNormals) -> (usize, f64, f64) {
+fn normal_errors(bands: u32, method: NormalMethod) -> (usize, f64, f64) {
     let mesh = sphere(bands, method);
     let angles: Vec<f64> = mesh
         .positions
@@ -147,10 +147,10 @@ pub fn normals_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), Stri
     let mut csv = String::from("method,bands,triangles,max_error_rad,mean_error_rad\n");
     let mut series = Vec::new();
     let methods = [
-        ("gradient n = p", SphereNormals::Gradient),
-        ("parametric ∂p/∂u × ∂p/∂v, limit at poles", SphereNormals::Parametric),
-        ("averaged faces", SphereNormals::Averaged),
-        ("face (flat)", SphereNormals::Face),
+        ("gradient n = p", NormalMethod::Gradient),
+        ("parametric ∂p/∂u × ∂p/∂v, limit at poles", NormalMethod::Parametric),
+        ("averaged faces", NormalMethod::Averaged),
+        ("face (flat)", NormalMethod::Face),
     ];
     for (k, (label, method)) in methods.iter().enumerate() {
         let mut points = Vec::new();

@@ -8,7 +8,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::{TEAPOT_PATCH_COUNT, parametric_normal, teapot, teapot_patches};
+use crate::geometry::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, patch_point, ray_patch, teapot, teapot_patches};
 use crate::render::cpu::{Frame, SphereMode, rasterize_attribute, render};
 use crate::render::{View, to_rgba8};
 use crate::scene::{Scene, Shape, Tessellation};
@@ -32,18 +32,6 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
     let lighting = scene.lighting(&lights);
     let patches = teapot_patches();
     let object_mesh = teapot(SEED_LEVEL);
-    let per_patch = ((SEED_LEVEL + 1) * (SEED_LEVEL + 1)) as usize;
-    let attributes: Vec<Vec3> = (0..object_mesh.positions.len())
-        .map(|i| {
-            let (patch, k) = (i / per_patch, (i % per_patch) as u32);
-            let (row, col) = (k / (SEED_LEVEL + 1), k % (SEED_LEVEL + 1));
-            Vec3::new(
-                col as f32 / SEED_LEVEL as f32,
-                row as f32 / SEED_LEVEL as f32,
-                patch as f32,
-            )
-        })
-        .collect();
     for (index, object) in scene.objects.iter().enumerate() {
         if object.shape != Shape::Teapot {
             continue;
@@ -53,7 +41,7 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
         let object_from_world = world_from_object.inverse();
         let normal_matrix = transform.normal_matrix();
         let material = object.material();
-        let seeds = rasterize_attribute(&view, &object_mesh.transformed(&transform), &attributes);
+        let seeds = rasterize_attribute(&view, &object_mesh.transformed(&transform), &object_mesh.surface);
         for y in 0..height {
             for x in 0..width {
                 let i = (y * width + x) as usize;
@@ -64,16 +52,12 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
                 let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
                 let o = object_from_world.transform_point3(origin);
                 let d = object_from_world.transform_vector3(direction);
-                let Some((u, v)) = intersect_patch(&patches[patch], o, d, Vec2::new(seed.x, seed.y)) else {
+                let Some(hit) = intersect_patch(&patches[patch], o, d, Vec2::new(seed.x, seed.y)) else {
                     continue;
                 };
-                let derivatives = patches[patch].evaluate(u, v);
-                let inward = Vec2::new(if u >= 1.0 { -1.0 } else { 1.0 }, if v >= 1.0 { -1.0 } else { 1.0 });
-                let Some(n) = parametric_normal(&derivatives, inward) else {
-                    continue;
-                };
-                let position = world_from_object.transform_point3(derivatives.p);
-                let color = clamp_color(shade(&lighting, &material, position, normal_matrix * n));
+                let point = patch_point(&patches[patch], hit, TEAPOT_OUTWARD);
+                let position = world_from_object.transform_point3(point.position);
+                let color = clamp_color(shade(&lighting, &material, position, normal_matrix * point.normal));
                 frame.pixels[i] = to_rgba8(color);
             }
         }
@@ -81,26 +65,11 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
     frame
 }
 
-/// Newton's method on p(u, v) − (o + t d) = 0 from `start`; the (u, v) of the hit, if it converges
-/// inside the patch.
-fn intersect_patch(patch: &crate::geometry::BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<(f32, f32)> {
-    let (mut u, mut v) = (start.x, start.y);
-    let mut t = (patch.evaluate(u, v).p - o).dot(d) / d.length_squared();
-    for _ in 0..12 {
-        let s = patch.evaluate(u, v);
-        let f = s.p - (o + t * d);
-        if f.length() < 1e-6 {
-            return Some((u, v));
-        }
-        let jacobian = glam::Mat3::from_cols(s.du, s.dv, -d);
-        if jacobian.determinant().abs() < 1e-12 {
-            return None;
-        }
-        let step = jacobian.inverse() * (-f);
-        u = (u + step.x).clamp(0.0, 1.0);
-        v = (v + step.y).clamp(0.0, 1.0);
-        t += step.z;
-    }
-    let f = patch.evaluate(u, v).p - (o + t * d);
-    (f.length() < 1e-5).then_some((u, v))
+/// Newton's method on p(u, v) = o + t d from `start` (t starting at the seed's projection on
+/// the ray), 12 steps; the (u, v) of the hit if it converges to 1e-5 inside the patch.
+fn intersect_patch(patch: &crate::geometry::BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<Vec2> {
+    let t = (patch.evaluate(start.x, start.y).p - o).dot(d) / d.length_squared();
+    ray_patch(patch, o + t * d, d, start, 12)
+        .filter(|&(_, residual)| residual < 1e-5)
+        .map(|(uv, _)| uv)
 }

@@ -1,6 +1,7 @@
 //! The explorer app: a side panel that edits every parameter of the scene, and a viewport drawn
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
+mod drawer;
 mod panel;
 mod studies;
 mod viewport;
@@ -10,7 +11,7 @@ use std::sync::Arc;
 
 use crate::scene::{self, Scene};
 pub use studies::{CompareWindow, GALLERY, SpeedWindow, explanation, gallery_scene};
-pub use viewport::Viewport;
+pub use viewport::{Quality, SETTLE, Viewport};
 
 /// Key under which the scene is persisted (as scene-file TOML).
 const STORAGE_KEY: &str = "scene";
@@ -24,6 +25,9 @@ pub struct Options {
     pub screenshot: Option<PathBuf>,
     /// Ignore and do not write the persisted state (tests, screenshots).
     pub ephemeral: bool,
+    /// Append a line per picture the viewport puts on show to this file (seconds since start,
+    /// draft or full, size, milliseconds): how the viewport's update rate is measured.
+    pub frame_log: Option<PathBuf>,
     /// Set when the `--screenshot` could not be written, so the command exits non-zero.
     pub screenshot_failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
@@ -97,7 +101,20 @@ impl ExplorerApp {
             .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
             .flatten();
         let (scene, mut status) = starting_scene(options.scene.as_deref(), restored.as_deref());
-        let viewport = cc.wgpu_render_state.as_ref().map(Viewport::new);
+        let log = options
+            .frame_log
+            .as_ref()
+            .and_then(|path| match std::fs::File::create(path) {
+                Ok(file) => Some(file),
+                Err(e) => {
+                    status = format!("cannot write the frame log {}: {e}", path.display());
+                    None
+                }
+            });
+        let viewport = cc
+            .wgpu_render_state
+            .as_ref()
+            .map(|state| Viewport::new(state, &cc.egui_ctx, log));
         if viewport.is_none() {
             status = "no wgpu render state: the viewport cannot draw (is a GPU driver installed?)".to_owned();
         }

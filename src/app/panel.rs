@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::{ExplorerApp, LAYOUTS};
-use crate::geometry::SphereNormals;
+use crate::geometry::NormalMethod;
 use crate::scene::{
     self, LightSpec, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION, MaterialSpec, ObjectSpec, Scene,
     ShadingFrequency, Shape, Tessellation, ViewerMode,
@@ -337,22 +337,33 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         ui.radio_value(&mut object.shape, Shape::Teapot, "teapot");
     });
     tessellation_ui(ui, object);
-    if object.shape == Shape::Sphere {
-        egui::ComboBox::from_label("normals")
-            .selected_text(format!("{:?}", object.normals))
-            .show_ui(ui, |ui| {
-                for (n, label) in [
-                    (SphereNormals::Gradient, "gradient n = p"),
-                    (SphereNormals::Parametric, "parametric ∂p/∂u × ∂p/∂v"),
-                    (SphereNormals::Averaged, "averaged faces"),
-                    (SphereNormals::Face, "face (flat)"),
-                ] {
-                    ui.selectable_value(&mut object.normals, n, label);
-                }
-            });
-    } else {
-        object.normals = SphereNormals::Gradient;
+    let methods: &[(NormalMethod, &str)] = match object.shape {
+        Shape::Sphere => &[
+            (NormalMethod::Exact, "exact (ray/sphere per fragment)"),
+            (NormalMethod::Gradient, "gradient n = p, interpolated"),
+            (NormalMethod::Parametric, "parametric ∂p/∂u × ∂p/∂v"),
+            (NormalMethod::Averaged, "averaged faces"),
+            (NormalMethod::Face, "face (flat)"),
+        ],
+        Shape::Teapot => &[
+            (NormalMethod::Exact, "exact (ray/patch per fragment)"),
+            (NormalMethod::Gradient, "patch partials, interpolated"),
+        ],
+    };
+    if !methods.iter().any(|(n, _)| *n == object.normals) {
+        object.normals = NormalMethod::Exact;
     }
+    let selected = methods
+        .iter()
+        .find(|(n, _)| *n == object.normals)
+        .map_or("", |(_, l)| l);
+    egui::ComboBox::from_label("normals")
+        .selected_text(selected)
+        .show_ui(ui, |ui| {
+            for &(n, label) in methods {
+                ui.selectable_value(&mut object.normals, n, label);
+            }
+        });
     vec3_ui(ui, "translate", &mut object.translate, 0.02);
     vec3_ui(ui, "scale", &mut object.scale, 0.01);
     object.scale = object.scale.clamp(Vec3::splat(1e-3), Vec3::splat(1e3));

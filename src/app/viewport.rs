@@ -1,49 +1,127 @@
-//! The central viewport: the wgpu renderer draws into a texture that egui shows; dragging orbits
-//! the camera, scrolling zooms. Draws only when the scene or the size changed.
+//! The central viewport: two drawing threads render the scene offscreen and egui shows the
+//! latest picture; dragging orbits the camera, scrolling zooms. While anything changes a draft
+//! thread draws without multisampling at the resolution the frame budget allows; once the scene
+//! has been still for [`SETTLE`], a second thread draws the full-quality frame. The panel never
+//! waits for either.
 
+use std::collections::VecDeque;
+use std::io::Write as _;
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use glam::{Quat, Vec3};
 
-use crate::render::gpu::{GpuContext, MeshRenderer, Offscreen};
+pub use super::drawer::Quality;
+use super::drawer::{Drawer, Drawn, Request};
+use crate::render::gpu::layout::{GpuFrame, GpuObject};
+use crate::render::gpu::{GpuContext, Offscreen};
 use crate::scene::{Camera, Projection, Scene};
+
+/// How long the scene must stay unchanged before the full-quality frame is drawn.
+pub const SETTLE: Duration = Duration::from_millis(250);
+/// Milliseconds a draft frame may take (drawn and read back): about 30 updates a second.
+const DRAFT_BUDGET_MS: f64 = 25.0;
+/// The smallest fraction of the viewport's resolution a draft is drawn at.
+const MIN_DRAFT_SCALE: f32 = 0.25;
+/// Draft scales are multiples of this, so the targets are not remade for every small change.
+const DRAFT_SCALE_STEP: f32 = 0.125;
+
+/// The picture on show.
+struct Shown {
+    sequence: u64,
+    scene: Arc<Scene>,
+    size: [u32; 2],
+    quality: Quality,
+    uploaded: (Option<GpuFrame>, Vec<GpuObject>),
+}
 
 /// The viewport's GPU state.
 pub struct Viewport {
+    /// On eframe's device, for screenshots and the comparison window's cells.
     offscreen: Offscreen,
-    render_state: eframe::egui_wgpu::RenderState,
-    texture: Option<egui::TextureId>,
-    drawn: Option<(Arc<Scene>, [u32; 2])>,
-    /// Milliseconds the last frame took on the GPU (drawn and waited on).
+    context: GpuContext,
+    draft: Drawer,
+    full: Drawer,
+    texture: Option<egui::TextureHandle>,
+    shown: Option<Shown>,
+    /// The last request to each drawer: the scene, the viewport size it was for, and its sequence.
+    asked_draft: Option<(Arc<Scene>, [u32; 2], f32)>,
+    asked_full: Option<(Arc<Scene>, [u32; 2], bool)>,
+    sequence: u64,
+    /// When the scene or the size last changed.
+    changed_at: Instant,
+    last_seen: Option<(Arc<Scene>, [u32; 2])>,
+    /// Fraction of the viewport's resolution drafts are drawn at, adapted to [`DRAFT_BUDGET_MS`].
+    draft_scale: f32,
+    /// When recent pictures were put on show (for the updates-per-second label).
+    updates: VecDeque<Instant>,
+    /// Draw the full-quality frame with 4x MSAA.
+    pub msaa: bool,
+    /// Milliseconds the last picture took (drawn and read back) on its thread.
     pub frame_ms: f64,
+    triangles: usize,
     /// The surface point last clicked, for the inspector.
     pub inspected: Option<crate::cli::Probe>,
+    log: Option<(std::fs::File, Instant)>,
+    /// Why the last picture could not be read back, if it could not.
+    error: Option<String>,
 }
 
 impl Viewport {
-    /// Builds the renderer on eframe's device.
+    /// Builds the renderers: one on eframe's device, and two drawing threads each with a device
+    /// of its own (eframe's when no other can be opened). `log`, if given, gets a line per
+    /// picture put on show (seconds since start, quality, size, milliseconds).
     #[must_use]
-    pub fn new(render_state: &eframe::egui_wgpu::RenderState) -> Self {
+    pub fn new(
+        render_state: &eframe::egui_wgpu::RenderState,
+        repaint: &egui::Context,
+        log: Option<std::fs::File>,
+    ) -> Self {
         let context = GpuContext {
             device: render_state.device.clone(),
             queue: render_state.queue.clone(),
             adapter: render_state.adapter.get_info(),
         };
+        let own_device = || GpuContext::new().unwrap_or_else(|_| context.clone());
         Self {
-            offscreen: Offscreen::with_samples(context, 4),
-            render_state: render_state.clone(),
+            offscreen: Offscreen::with_samples(context.clone(), 4),
+            draft: Drawer::spawn("viewport draft", own_device(), repaint.clone()),
+            full: Drawer::spawn("viewport full", own_device(), repaint.clone()),
+            context,
             texture: None,
-            drawn: None,
+            shown: None,
+            asked_draft: None,
+            asked_full: None,
+            sequence: 0,
+            changed_at: Instant::now(),
+            last_seen: None,
+            draft_scale: 1.0,
+            updates: VecDeque::new(),
+            msaa: true,
             frame_ms: 0.0,
+            triangles: 0,
             inspected: None,
+            log: log.map(|file| (file, Instant::now())),
+            error: None,
         }
     }
 
-    /// The renderer, for the uniforms it last received.
+    /// The uniforms behind the picture on show: the frame and the objects.
     #[must_use]
-    pub fn renderer(&self) -> &MeshRenderer {
-        self.offscreen.renderer()
+    pub fn uploaded(&self) -> Option<(Option<GpuFrame>, &[GpuObject])> {
+        self.shown.as_ref().map(|s| (s.uploaded.0, s.uploaded.1.as_slice()))
+    }
+
+    /// The quality of the picture on show, and whether it shows `scene`.
+    #[must_use]
+    pub fn showing(&self, scene: &Scene) -> Option<(Quality, bool)> {
+        self.shown.as_ref().map(|s| (s.quality, *s.scene == *scene))
+    }
+
+    /// Whether either drawing thread still has work (the UI tests wait for it).
+    #[must_use]
+    pub fn busy(&self) -> bool {
+        self.draft.busy() || self.full.busy()
     }
 
     /// The offscreen renderer (the comparison window renders its cells with it).
@@ -54,32 +132,26 @@ impl Viewport {
     /// The device the viewport draws with, for work on other threads.
     #[must_use]
     pub fn context(&self) -> GpuContext {
-        self.offscreen.context.clone()
+        self.context.clone()
     }
 
     /// Renders `scene` offscreen at the viewport's last size and reads it back.
     pub fn capture(&mut self, scene: &Scene) -> anyhow::Result<image::RgbaImage> {
-        let [w, h] = self.drawn.as_ref().map_or([800, 600], |d| d.1);
-        let image = self.offscreen.render(scene, w, h)?;
-        self.drawn = None;
-        Ok(image)
+        let [w, h] = self.last_seen.as_ref().map_or([800, 600], |d| d.1);
+        Ok(self.offscreen.render(scene, w, h)?)
     }
 
     /// Shows the viewport; edits `scene.camera` when the user orbits or zooms.
     pub fn ui(&mut self, ui: &mut egui::Ui, scene: &mut Scene, drawn: &Arc<Scene>, home: &Camera) {
         ui.horizontal(|ui| {
-            ui.label(format!(
-                "{:.1} ms per frame · {} triangles · {}",
-                self.frame_ms,
-                self.renderer().triangle_count(),
-                self.offscreen.context.adapter.name
-            ));
+            ui.label(self.label());
             if ui.button("Reset view").clicked() {
                 scene.camera = *home;
             }
+            ui.checkbox(&mut self.msaa, "MSAA")
+                .on_hover_text("4x multisampling for the still frame (never while dragging)");
         });
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
-        let before = scene.camera;
         if response.dragged() {
             let delta = response.drag_delta();
             orbit(&mut scene.camera, -0.01 * delta.x, -0.01 * delta.y);
@@ -89,9 +161,6 @@ impl Viewport {
             if scroll != 0.0 {
                 zoom(&mut scene.camera, (-0.002 * scroll).exp());
             }
-        }
-        if scene.camera != before {
-            ui.ctx().request_repaint();
         }
         let pixels = rect.size() * ui.ctx().pixels_per_point();
         if response.clicked()
@@ -108,43 +177,138 @@ impl Viewport {
             });
         }
         let size = [pixels.x.round().max(1.0) as u32, pixels.y.round().max(1.0) as u32];
-        let stale = self
-            .drawn
-            .as_ref()
-            .is_none_or(|(s, sz)| !Arc::ptr_eq(s, drawn) || *sz != size);
-        if stale {
-            self.draw(drawn, size);
-        }
-        if let Some(texture) = self.texture {
+        let pointer_down = ui.input(|i| i.pointer.any_down());
+        self.schedule(ui.ctx(), drawn, size, pointer_down);
+        if let Some(texture) = &self.texture {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            ui.painter().image(texture, rect, uv, egui::Color32::WHITE);
+            ui.painter().image(texture.id(), rect, uv, egui::Color32::WHITE);
         }
     }
 
-    fn draw(&mut self, scene: &Arc<Scene>, size: [u32; 2]) {
-        let start = Instant::now();
-        let resized = self.offscreen.draw(scene, size[0], size[1]);
-        self.frame_ms = start.elapsed().as_secs_f64() * 1e3;
-        let Some(view) = self.offscreen.color_view() else {
-            return;
-        };
-        let mut renderer = self.render_state.renderer.write();
-        match self.texture {
-            Some(id) if resized => {
-                renderer.update_egui_texture_from_wgpu_texture(
-                    &self.render_state.device,
-                    view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                );
-            }
-            Some(_) => {}
-            None => {
-                self.texture =
-                    Some(renderer.register_native_texture(&self.render_state.device, view, wgpu::FilterMode::Linear));
-            }
+    /// "12.3 ms · 31 updates/s · draft at 50 % · 1,224 triangles · adapter".
+    fn label(&self) -> String {
+        if let Some(e) = &self.error {
+            return format!("the last frame could not be read back: {e}");
         }
-        self.drawn = Some((Arc::clone(scene), size));
+        let quality = match self.shown.as_ref().map(|s| s.quality) {
+            Some(Quality::Draft) => format!("draft at {:.0} %", 100.0 * self.draft_scale),
+            Some(Quality::Full) if self.msaa => "full, MSAA".to_owned(),
+            Some(Quality::Full) => "full".to_owned(),
+            None => "drawing…".to_owned(),
+        };
+        format!(
+            "{:.1} ms · {} updates/s · {quality} · {} triangles · {}",
+            self.frame_ms,
+            self.updates.len(),
+            self.triangles,
+            self.context.adapter.name
+        )
+    }
+
+    /// Takes finished pictures and asks for the next ones: a draft whenever the picture on show
+    /// is not of the current scene and size, the full frame once they have been still.
+    fn schedule(&mut self, ctx: &egui::Context, scene: &Arc<Scene>, size: [u32; 2], pointer_down: bool) {
+        let now = Instant::now();
+        let same = self
+            .last_seen
+            .as_ref()
+            .is_some_and(|(s, sz)| Arc::ptr_eq(s, scene) && *sz == size);
+        if !same {
+            self.changed_at = now;
+            self.last_seen = Some((Arc::clone(scene), size));
+        }
+        for drawn in [self.draft.take(), self.full.take()].into_iter().flatten() {
+            self.receive(ctx, drawn, now);
+        }
+        while self.updates.front().is_some_and(|t| now - *t > Duration::from_secs(1)) {
+            self.updates.pop_front();
+        }
+        let current = self
+            .shown
+            .as_ref()
+            .is_some_and(|s| Arc::ptr_eq(&s.scene, scene) && s.size == size);
+        let asked_draft = self
+            .asked_draft
+            .as_ref()
+            .is_some_and(|(s, sz, scale)| Arc::ptr_eq(s, scene) && *sz == size && *scale == self.draft_scale);
+        if !current && !asked_draft {
+            let draft = [size[0], size[1]].map(|side| ((side as f32 * self.draft_scale).round() as u32).max(1));
+            self.sequence += 1;
+            self.draft.request(Request {
+                quality: Quality::Draft,
+                viewport: size,
+                sequence: self.sequence,
+                scene: Arc::clone(scene),
+                size: draft,
+                samples: 1,
+            });
+            self.asked_draft = Some((Arc::clone(scene), size, self.draft_scale));
+        }
+        let still = now - self.changed_at >= SETTLE && !pointer_down;
+        let full_shown = current && self.shown.as_ref().is_some_and(|s| s.quality == Quality::Full);
+        let asked_full = self
+            .asked_full
+            .as_ref()
+            .is_some_and(|(s, sz, msaa)| Arc::ptr_eq(s, scene) && *sz == size && *msaa == self.msaa);
+        if still && !full_shown && !asked_full {
+            self.sequence += 1;
+            self.full.request(Request {
+                quality: Quality::Full,
+                viewport: size,
+                sequence: self.sequence,
+                scene: Arc::clone(scene),
+                size,
+                samples: if self.msaa { 4 } else { 1 },
+            });
+            self.asked_full = Some((Arc::clone(scene), size, self.msaa));
+        }
+        if !still {
+            ctx.request_repaint_after(SETTLE.saturating_sub(now - self.changed_at) + Duration::from_millis(5));
+        }
+    }
+
+    /// Puts a finished picture on show unless a newer one already is; adapts the draft scale.
+    fn receive(&mut self, ctx: &egui::Context, drawn: Drawn, now: Instant) {
+        let quality = drawn.request.quality;
+        if quality == Quality::Draft {
+            let scale = self.draft_scale * (DRAFT_BUDGET_MS / drawn.ms.max(1e-3)).sqrt() as f32;
+            self.draft_scale = ((scale / DRAFT_SCALE_STEP).floor() * DRAFT_SCALE_STEP).clamp(MIN_DRAFT_SCALE, 1.0);
+        }
+        if self.shown.as_ref().is_some_and(|s| s.sequence > drawn.request.sequence) {
+            return;
+        }
+        let image = match drawn.image {
+            Ok(image) => image,
+            Err(e) => {
+                self.error = Some(e);
+                return;
+            }
+        };
+        self.error = None;
+        match &mut self.texture {
+            Some(texture) => texture.set(image, egui::TextureOptions::LINEAR),
+            None => self.texture = Some(ctx.load_texture("viewport", image, egui::TextureOptions::LINEAR)),
+        }
+        self.frame_ms = drawn.ms;
+        self.triangles = drawn.triangles;
+        self.updates.push_back(now);
+        if let Some((file, start)) = &mut self.log {
+            let [w, h] = drawn.request.size;
+            writeln!(
+                file,
+                "{:.4} {quality:?} {w}x{h} {:.2}",
+                (now - *start).as_secs_f64(),
+                drawn.ms
+            )
+            .ok();
+        }
+        self.shown = Some(Shown {
+            sequence: drawn.request.sequence,
+            scene: drawn.request.scene,
+            size: drawn.request.viewport,
+            quality,
+            uploaded: drawn.uploaded,
+        });
     }
 }
 

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use super::{Backend, parse_size, scene_or_default};
 use crate::render::cpu::{SphereMode, render as cpu_render};
-use crate::render::gpu::{Offscreen, Timing};
+use crate::render::gpu::{GpuContext, Offscreen, Timing};
 
 /// Arguments of `bench`.
 #[derive(Debug, clap::Args)]
@@ -21,6 +21,12 @@ pub struct BenchArgs {
     /// Renderer.
     #[arg(long, value_enum, default_value = "gpu")]
     pub backend: Backend,
+    /// 4x multisampling on the GPU (what the app's viewport draws when still, with MSAA on).
+    #[arg(long)]
+    pub msaa: bool,
+    /// Read every frame back to memory, as the app's viewport does before showing it.
+    #[arg(long)]
+    pub readback: bool,
 }
 
 const WARM_UP_FRAMES: u32 = 5;
@@ -32,10 +38,14 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
     let mut samples = Vec::with_capacity(args.frames as usize);
     let (triangles, device) = match args.backend {
         Backend::Gpu => {
-            let mut gpu = Offscreen::new()?;
+            let mut gpu = Offscreen::with_samples(GpuContext::new()?, if args.msaa { 4 } else { 1 });
             for frame in 0..WARM_UP_FRAMES + args.frames {
                 let start = Instant::now();
-                gpu.draw(&scene, width, height);
+                if args.readback {
+                    std::hint::black_box(gpu.render(&scene, width, height)?);
+                } else {
+                    gpu.draw(&scene, width, height);
+                }
                 if frame >= WARM_UP_FRAMES {
                     samples.push(start.elapsed().as_secs_f64() * 1e3);
                 }
@@ -59,8 +69,13 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
         }
     };
     let t = Timing::from_samples(samples);
+    let samples_per_pixel = if args.msaa && args.backend == Backend::Gpu {
+        4
+    } else {
+        1
+    };
     Ok(format!(
-        "frames {} size {width}x{height} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median)",
+        "frames {} size {width}x{height} samples {samples_per_pixel} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median)",
         t.frames,
         t.mean_ms,
         t.median_ms,

@@ -82,20 +82,22 @@ impl BicubicPatch {
     pub fn evaluate(&self, u: f32, v: f32) -> SurfaceDerivatives {
         let (bu, du) = (bernstein(u), bernstein_derivative(u));
         let (bv, dv) = (bernstein(v), bernstein_derivative(v));
-        let rows = self.control.map(|row| de_casteljau(row, u));
+        let mut rows = [Vec3::ZERO; 4];
         let mut out = SurfaceDerivatives {
-            p: de_casteljau(rows, v),
+            p: Vec3::ZERO,
             du: Vec3::ZERO,
             dv: Vec3::ZERO,
             duv: Vec3::ZERO,
         };
         for (i, row) in self.control.iter().enumerate() {
-            for (j, &c) in row.iter().enumerate() {
-                out.du += bv[i] * du[j] * c;
-                out.dv += dv[i] * bu[j] * c;
-                out.duv += dv[i] * du[j] * c;
-            }
+            rows[i] = de_casteljau(*row, u);
+            let along_u = du[0] * row[0] + du[1] * row[1] + du[2] * row[2] + du[3] * row[3];
+            let across = bu[0] * row[0] + bu[1] * row[1] + bu[2] * row[2] + bu[3] * row[3];
+            out.du += bv[i] * along_u;
+            out.dv += dv[i] * across;
+            out.duv += dv[i] * along_u;
         }
+        out.p = de_casteljau(rows, v);
         out
     }
 }

@@ -5,17 +5,43 @@
 //! clockwise; for our counter-clockwise order the same vector is (p1 − p0) × (p2 − p0).
 
 mod bezier;
+mod ray;
 mod sphere;
 mod teapot;
 mod teapot_data;
 mod transform;
 
 pub use bezier::{BicubicPatch, SurfaceDerivatives, parametric_normal};
-pub use sphere::{SphereNormals, sphere, sphere_derivatives};
-pub use teapot::{TEAPOT_PATCH_COUNT, teapot, teapot_patches};
+pub use ray::{
+    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, SurfacePoint, exact_patch_point, exact_sphere_point, patch_point,
+    ray_patch, ray_triangle, ray_unit_sphere,
+};
+pub use sphere::{sphere, sphere_derivatives, sphere_hull};
+pub use teapot::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, teapot, teapot_patches};
 pub use transform::Transform;
 
 use glam::Vec3;
+
+/// How an object's normals are found (the scene format's `normals`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NormalMethod {
+    /// The surface itself at every shaded point: per fragment, where the view ray through the
+    /// fragment meets the exact sphere (ray/sphere) or patch (Newton on ray/patch), with the
+    /// gradient or patch-partial normal there; per vertex, the gradient or partials.
+    #[default]
+    Exact,
+    /// At the vertices, interpolated between them: for the sphere the gradient of the implicit
+    /// form f(p) = p·p − 1, n = p (lecture, "Normal to Sphere"); for the teapot the cross
+    /// product of the patch partials.
+    Gradient,
+    /// Sphere: cross product of the parametric partials, with the limit normal at the poles.
+    Parametric,
+    /// Sphere: area-weighted average of the faces around each vertex.
+    Averaged,
+    /// Sphere: each face's plane normal (flat shading).
+    Face,
+}
 
 /// A triangle mesh with one normal per vertex.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -26,6 +52,9 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Three indices per triangle, counter-clockwise from outside.
     pub indices: Vec<u32>,
+    /// Per vertex on a patched surface (the teapot): (u, v, patch index), so a renderer can
+    /// evaluate the surface itself between the vertices. Empty for other meshes.
+    pub surface: Vec<Vec3>,
 }
 
 /// Below this ratio of |(p1 − p0) × (p2 − p0)| to the longest edge squared, a triangle counts
@@ -125,6 +154,7 @@ impl Mesh {
                 .map(|&n| crate::shading::safe_normalize(normal_matrix * n).unwrap_or(n))
                 .collect(),
             indices: self.indices.clone(),
+            surface: self.surface.clone(),
         }
     }
 

@@ -4,22 +4,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::{Vec2, Vec3};
 
-use super::{Mesh, SurfaceDerivatives, parametric_normal};
-
-/// How the sphere's vertex normals are found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SphereNormals {
-    /// Gradient of the implicit form f(p) = p·p − 1: n = p (lecture, "Normal to Sphere"). Exact.
-    #[default]
-    Gradient,
-    /// Cross product of the parametric partials, with the limit normal at the poles.
-    Parametric,
-    /// Area-weighted average of the faces around each vertex.
-    Averaged,
-    /// Each face's plane normal (flat shading).
-    Face,
-}
+use super::{Mesh, NormalMethod, SurfaceDerivatives, parametric_normal};
 
 /// The lecture's parametric sphere with y and z swapped so the poles sit on the up axis:
 /// p(u, v) = (cos u sin v, sin u, cos u cos v), latitude u in [−π/2, π/2], longitude v in [0, 2π].
@@ -46,7 +31,7 @@ pub fn sphere_derivatives(u: f64, v: f64) -> SurfaceDerivatives {
 /// (measured: 0.19 at 4 bands, 0.17 at 64); face normals are off by up to 0.71·π/bands, at the
 /// facet corners.
 #[must_use]
-pub fn sphere(bands: u32, normals: SphereNormals) -> Mesh {
+pub fn sphere(bands: u32, normals: NormalMethod) -> Mesh {
     let bands = bands.max(2);
     let segments = 2 * bands;
     let mut mesh = Mesh::default();
@@ -60,7 +45,7 @@ pub fn sphere(bands: u32, normals: SphereNormals) -> Mesh {
                 d.p = Vec3::new(0.0, d.p.y.signum(), 0.0);
             }
             let n = match normals {
-                SphereNormals::Parametric => parametric_normal(&d, inward).map_or(d.p, |n| -n),
+                NormalMethod::Parametric => parametric_normal(&d, inward).map_or(d.p, |n| -n),
                 _ => d.p,
             };
             mesh.positions.push(d.p);
@@ -77,9 +62,27 @@ pub fn sphere(bands: u32, normals: SphereNormals) -> Mesh {
         }
     }
     match normals {
-        SphereNormals::Averaged => mesh.average_face_normals(),
-        SphereNormals::Face => mesh = mesh.with_face_normals(),
-        SphereNormals::Gradient | SphereNormals::Parametric => {}
+        NormalMethod::Averaged => mesh.average_face_normals(),
+        NormalMethod::Face => mesh = mesh.with_face_normals(),
+        NormalMethod::Exact | NormalMethod::Gradient | NormalMethod::Parametric => {}
+    }
+    mesh
+}
+
+/// A hull around the unit sphere: the `bands` tessellation pushed out until every face's plane
+/// lies at least 1 from the centre, so a view ray that meets the sphere crosses the hull first.
+/// Renderers ray-cast the exact sphere on it per fragment (`normals = "exact"`), so its few
+/// triangles carry no error of their own.
+#[must_use]
+pub fn sphere_hull(bands: u32) -> Mesh {
+    let mut mesh = sphere(bands, NormalMethod::Gradient);
+    let nearest = mesh
+        .triangles()
+        .filter_map(|[a, b, c]| super::face_normal(a, b, c).map(|n| n.dot(a)))
+        .fold(1.0f32, f32::min);
+    let scale = (1.0 + 1e-4) / nearest.max(0.5);
+    for p in &mut mesh.positions {
+        *p *= scale;
     }
     mesh
 }

@@ -2,15 +2,14 @@
 
 use glam::{Vec2, Vec3};
 
-use super::bezier::inward_sign;
 use super::teapot_data::{PATCHES, VERTICES};
-use super::{BicubicPatch, Mesh, parametric_normal};
+use super::{BicubicPatch, Mesh, patch_point};
 
 /// Number of patches in the classic data set.
 pub const TEAPOT_PATCH_COUNT: usize = PATCHES.len();
 
 /// +1 if ∂p/∂u × ∂p/∂v points out of the teapot for this data set's patch order, −1 if in.
-const OUTWARD: f32 = 1.0;
+pub const TEAPOT_OUTWARD: f32 = 1.0;
 
 /// The data's z-up point turned y-up by a proper rotation: (x, y, z) → (x, z, −y).
 fn y_up(p: [f32; 3]) -> Vec3 {
@@ -18,9 +17,14 @@ fn y_up(p: [f32; 3]) -> Vec3 {
 }
 
 /// The 32 patches, y-up, centred and uniformly scaled so the control net fits [−1, 1]³
-/// (the surface lies inside its control net's convex hull, so it fits too).
+/// (the surface lies inside its control net's convex hull, so it fits too). Built once.
 #[must_use]
-pub fn teapot_patches() -> Vec<BicubicPatch> {
+pub fn teapot_patches() -> &'static [BicubicPatch] {
+    static PATCHES_FITTED: std::sync::OnceLock<Vec<BicubicPatch>> = std::sync::OnceLock::new();
+    PATCHES_FITTED.get_or_init(fitted_patches)
+}
+
+fn fitted_patches() -> Vec<BicubicPatch> {
     let (lo, hi) = VERTICES
         .iter()
         .map(|&p| y_up(p))
@@ -47,24 +51,23 @@ pub fn teapot(level: u32) -> Mesh {
     let level = level.max(1);
     let row = level + 1;
     let mut mesh = Mesh::default();
-    for patch in teapot_patches() {
+    for (index, patch) in teapot_patches().iter().enumerate() {
         let first = mesh.positions.len() as u32;
         for i in 0..=level {
             let v = i as f32 / level as f32;
             for j in 0..=level {
                 let u = j as f32 / level as f32;
-                let d = patch.evaluate(u, v);
-                let n =
-                    parametric_normal(&d, Vec2::new(inward_sign(u), inward_sign(v))).map_or(Vec3::Y, |n| OUTWARD * n);
-                mesh.positions.push(d.p);
-                mesh.normals.push(n);
+                let point = patch_point(patch, Vec2::new(u, v), TEAPOT_OUTWARD);
+                mesh.positions.push(point.position);
+                mesh.normals.push(point.normal);
+                mesh.surface.push(Vec3::new(u, v, index as f32));
             }
         }
         for i in 0..level {
             for j in 0..level {
                 let a = first + i * row + j;
                 let (b, c, d) = (a + row, a + row + 1, a + 1);
-                if OUTWARD > 0.0 {
+                if TEAPOT_OUTWARD > 0.0 {
                     mesh.push_triangle(a, c, b);
                     mesh.push_triangle(a, d, c);
                 } else {

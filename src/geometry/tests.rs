@@ -27,7 +27,7 @@ fn plane_normal_follows_counter_clockwise_winding() {
 }
 
 /// Largest angle between the mesh normals and the sphere's exact normal p.
-fn sphere_normal_error(bands: u32, method: SphereNormals) -> f32 {
+fn sphere_normal_error(bands: u32, method: NormalMethod) -> f32 {
     let mesh = sphere(bands, method);
     mesh.normals.iter().for_each(|&n| assert_unit(n, "sphere normal"));
     mesh.positions
@@ -41,11 +41,11 @@ fn sphere_normal_error(bands: u32, method: SphereNormals) -> f32 {
 fn sphere_gradient_and_parametric_normals_are_exact_including_poles() {
     for bands in [2, 3, 8, 17, 64] {
         assert!(
-            sphere_normal_error(bands, SphereNormals::Gradient) < 1e-5,
+            sphere_normal_error(bands, NormalMethod::Gradient) < 1e-5,
             "gradient, {bands} bands"
         );
         assert!(
-            sphere_normal_error(bands, SphereNormals::Parametric) < 1e-5,
+            sphere_normal_error(bands, NormalMethod::Parametric) < 1e-5,
             "parametric, {bands} bands"
         );
     }
@@ -66,8 +66,8 @@ fn sphere_pole_cross_product_vanishes_and_limit_normal_is_used() {
 fn sphere_averaged_and_face_normal_errors_shrink_with_tessellation() {
     for bands in [4u32, 8, 16, 32, 64] {
         let step = std::f32::consts::PI / bands as f32;
-        let averaged = sphere_normal_error(bands, SphereNormals::Averaged);
-        let face = sphere_normal_error(bands, SphereNormals::Face);
+        let averaged = sphere_normal_error(bands, NormalMethod::Averaged);
+        let face = sphere_normal_error(bands, NormalMethod::Face);
         assert!(averaged < 0.2 * step, "averaged {averaged} rad at {bands} bands");
         assert!(
             face < 0.75 * step && face > 0.6 * step,
@@ -79,7 +79,7 @@ fn sphere_averaged_and_face_normal_errors_shrink_with_tessellation() {
 #[test]
 fn sphere_triangle_count_drops_degenerate_pole_triangles() {
     for bands in [2u32, 5, 16] {
-        let mesh = sphere(bands, SphereNormals::Gradient);
+        let mesh = sphere(bands, NormalMethod::Gradient);
         assert_eq!(mesh.triangle_count() as u32, 4 * bands * bands - 4 * bands);
         assert!(mesh.triangles().all(|[a, b, c]| face_normal(a, b, c).is_some()));
         for [a, b, c] in mesh.triangles() {
@@ -91,7 +91,7 @@ fn sphere_triangle_count_drops_degenerate_pole_triangles() {
 
 /// Does the ray o + t d (t > 1e-4) cross the triangle?
 fn ray_hits(o: Vec3, d: Vec3, triangle: [Vec3; 3]) -> bool {
-    crate::render::ray_triangle(o, d, triangle).is_some_and(|(t, ..)| t > 1e-4)
+    super::ray_triangle(o, d, triangle).is_some_and(|(t, ..)| t > 1e-4)
 }
 
 #[test]
@@ -213,7 +213,7 @@ fn scaled_sphere_normals_follow_ellipsoid_gradient() {
         scale: Vec3::new(2.0, 0.5, 1.0),
         rotate_deg: Vec3::ZERO,
     };
-    let mesh = sphere(12, SphereNormals::Gradient).transformed(&transform);
+    let mesh = sphere(12, NormalMethod::Gradient).transformed(&transform);
     let (a, b, c) = (2.0f32, 0.5f32, 1.0f32);
     for (&p, &n) in mesh.positions.iter().zip(&mesh.normals) {
         let q = p - transform.translate;

@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::{DrawObject, View, draw_objects, to_rgba8};
+use super::{DrawObject, ExactSurface, View, draw_objects, to_rgba8};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use crate::shading::{Lighting, Material, clamp_color, shade};
 
@@ -58,6 +58,8 @@ struct ClipVertex {
     position: Vec3,
     normal: Vec3,
     color: Vec3,
+    /// (u, v, patch) on the teapot, for exact shading.
+    surface: Vec3,
 }
 
 impl ClipVertex {
@@ -67,6 +69,7 @@ impl ClipVertex {
             position: self.position.lerp(other.position, t),
             normal: self.normal.lerp(other.normal, t),
             color: self.color.lerp(other.color, t),
+            surface: self.surface.lerp(other.surface, t),
         }
     }
 }
@@ -81,6 +84,7 @@ struct ScreenVertex {
     position: Vec3,
     normal: Vec3,
     color: Vec3,
+    surface: Vec3,
 }
 
 /// A triangle ready to rasterize.
@@ -162,7 +166,13 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
             })
             .collect(),
     };
-    let materials: Vec<Material> = scene.objects.iter().map(|o| o.material()).collect();
+    let shading = Shading {
+        view: &view,
+        lighting: &lighting,
+        materials: scene.objects.iter().map(|o| o.material()).collect(),
+        exact: (0..scene.objects.len()).map(|i| ExactSurface::of(scene, i)).collect(),
+        frequency: scene.shading,
+    };
     let background = to_rgba8(scene.background);
     let size = (width * height) as usize;
     let mut pixels = vec![background; size];
@@ -187,7 +197,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
                 target.ray_cast_sphere(&view, &lighting, *index as u32, world_from_object, material);
             }
             for triangle in &triangles {
-                target.rasterize(triangle, &lighting, &materials, scene.shading);
+                target.rasterize(triangle, &shading);
             }
         });
     Frame {
@@ -213,10 +223,12 @@ fn screen_triangles(
             .positions
             .iter()
             .zip(&mesh.normals)
-            .map(|(&position, &normal)| ClipVertex {
+            .enumerate()
+            .map(|(i, (&position, &normal))| ClipVertex {
                 clip: view.clip(position),
                 position,
                 normal,
+                surface: mesh.surface.get(i).copied().unwrap_or(Vec3::ZERO),
                 color: match frequency {
                     ShadingFrequency::Vertex => clamp_color(shade(lighting, &object.material, position, normal)),
                     ShadingFrequency::Fragment => Vec3::ZERO,
@@ -265,6 +277,7 @@ fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32) -> Option<ScreenTria
             position: c.position * inv_w,
             normal: c.normal * inv_w,
             color: c.color * inv_w,
+            surface: c.surface * inv_w,
         }
     });
     let mut s = s;
@@ -301,6 +314,16 @@ fn owns_edge(a: (f32, f32), b: (f32, f32)) -> bool {
     dy < 0.0 || (dy == 0.0 && dx > 0.0)
 }
 
+/// What the fragment stage needs, per frame and per object.
+struct Shading<'a> {
+    view: &'a View,
+    lighting: &'a Lighting<'a>,
+    materials: Vec<Material>,
+    /// Per object, its exact surface when its normals are `exact`.
+    exact: Vec<Option<ExactSurface>>,
+    frequency: ShadingFrequency,
+}
+
 /// A band of rows of the frame, owned by one thread.
 struct Band<'a> {
     width: u32,
@@ -325,25 +348,32 @@ impl Band<'_> {
         }
     }
 
-    fn rasterize(
-        &mut self,
-        t: &ScreenTriangle,
-        lighting: &Lighting<'_>,
-        materials: &[Material],
-        frequency: ShadingFrequency,
-    ) {
-        let material = &materials[t.object as usize];
+    fn rasterize(&mut self, t: &ScreenTriangle, shading: &Shading<'_>) {
+        let material = &shading.materials[t.object as usize];
+        let exact = shading.exact[t.object as usize];
         t.for_each_pixel(self.rows(), self.width, |x, y, pixel| {
-            let color = match frequency {
+            let mut depth = pixel.depth;
+            let color = match shading.frequency {
                 ShadingFrequency::Vertex => pixel.interpolate(|s| s.color),
-                ShadingFrequency::Fragment => clamp_color(shade(
-                    lighting,
-                    material,
-                    pixel.interpolate(|s| s.position),
-                    pixel.interpolate(|s| s.normal),
-                )),
+                ShadingFrequency::Fragment => {
+                    let chord = pixel.interpolate(|s| s.position);
+                    let (position, normal) = match &exact {
+                        Some(surface) => {
+                            let Some(hit) = surface.point(shading.view, chord, pixel.interpolate(|s| s.surface)) else {
+                                return;
+                            };
+                            if surface.depth_from_hit() {
+                                let clip = shading.view.clip(hit.0);
+                                depth = clip.z / clip.w;
+                            }
+                            hit
+                        }
+                        None => (chord, pixel.interpolate(|s| s.normal)),
+                    };
+                    clamp_color(shade(shading.lighting, material, position, normal))
+                }
             };
-            self.write(x, y, pixel.depth, t.object, color);
+            self.write(x, y, depth, t.object, color);
         });
     }
 
@@ -363,7 +393,11 @@ impl Band<'_> {
                 let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
                 let o = object_from_world.transform_point3(origin);
                 let d = object_from_world.transform_vector3(direction);
-                let Some(t) = unit_sphere_hit(o, d) else { continue };
+                let Some(t) = crate::geometry::ray_unit_sphere(o, d)
+                    .and_then(|(t0, t1)| [t0, t1].into_iter().find(|&t| t >= 0.0))
+                else {
+                    continue;
+                };
                 let p_object = o + t * d;
                 let position = world_from_object.transform_point3(p_object);
                 let normal = normal_matrix.transform_vector3(p_object);
@@ -373,21 +407,6 @@ impl Band<'_> {
             }
         }
     }
-}
-
-/// Nearest t ≥ 0 with |o + t d| = 1, if any.
-fn unit_sphere_hit(o: Vec3, d: Vec3) -> Option<f32> {
-    let a = d.dot(d);
-    let half_b = o.dot(d);
-    let c = o.dot(o) - 1.0;
-    let discriminant = half_b * half_b - a * c;
-    if discriminant < 0.0 {
-        return None;
-    }
-    let root = discriminant.sqrt();
-    [(-half_b - root) / a, (-half_b + root) / a]
-        .into_iter()
-        .find(|&t| t >= 0.0)
 }
 
 /// Rasterizes a world-space `mesh` carrying one attribute per vertex, and returns per pixel the
@@ -407,6 +426,7 @@ pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes
                 position,
                 normal: Vec3::ZERO,
                 color: attributes[i],
+                surface: Vec3::ZERO,
             }
         });
         for triangle in clip_near(corners) {

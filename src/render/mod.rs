@@ -6,10 +6,13 @@
 pub mod cpu;
 pub mod gpu;
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
-use crate::geometry::{Mesh, sphere, teapot};
-use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, Shape, Tessellation};
+use crate::geometry::{
+    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, exact_sphere_point, ray_triangle, sphere, sphere_hull,
+    teapot, teapot_patches,
+};
+use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, ShadingFrequency, Shape, Tessellation};
 use crate::shading::Material;
 
 /// Radius of the sphere around an object's unit-sized shape ([−1, 1]³ for the teapot).
@@ -110,6 +113,16 @@ impl View {
         (near, (far - near).normalize())
     }
 
+    /// The direction of the view ray through the world point `p`: from the eye (perspective)
+    /// or along the view (orthographic).
+    #[must_use]
+    pub fn ray_direction(&self, p: Vec3) -> Vec3 {
+        match self.projection {
+            Projection::Perspective => p - self.eye,
+            Projection::Orthographic => self.forward,
+        }
+    }
+
     /// The clip-space position of a world point.
     #[must_use]
     pub fn clip(&self, p: Vec3) -> Vec4 {
@@ -151,6 +164,8 @@ impl View {
 ///     (α = 32, 480x360), where RMS = 0.93 at 64 bands per vertex and 0.82 at 16 per fragment.
 /// - No finer than edges of 2 pixels (π r / 2 bands): beyond that the pixels sample the
 ///   shading themselves, so the shading bound gives way to the pixel grid.
+/// - Exact normals per fragment (`normals = "exact"`) shade the surface itself, so only the
+///   geometric rule applies: the triangles carry the outline and the depth, not the shading.
 ///
 /// sphere bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); teapot level = max(⌈π/Δ_geo⌉/2,
 /// min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); at least 8 (4 for the teapot's geometry), at most the largest level.
@@ -159,11 +174,15 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
     let object = &scene.objects[index];
     let level = match object.tessellation {
         Tessellation::Level(level) => level,
+        Tessellation::Auto if ray_casts_sphere(scene, index) => i64::from(SPHERE_HULL_BANDS),
         Tessellation::Auto => {
             let radius = curvature_radius(object.shape) * object.transform().max_scale();
             let pixels = view.projected_radius(object.translate, radius).max(1.0);
-            let faceted = object.shape == Shape::Sphere && object.normals == crate::geometry::SphereNormals::Face;
-            let (geometric, shading) = auto_bands(scene, &object.material(), faceted, pixels);
+            let faceted = object.shape == Shape::Sphere && object.normals == crate::geometry::NormalMethod::Face;
+            let (geometric, mut shading) = auto_bands(scene, &object.material(), faceted, pixels);
+            if object.normals == NormalMethod::Exact && scene.shading == ShadingFrequency::Fragment {
+                shading = 0;
+            }
             match object.shape {
                 Shape::Sphere => geometric.max(shading),
                 Shape::Teapot => ((geometric + 1) / 2).max(shading),
@@ -248,9 +267,22 @@ pub fn object_in_view(scene: &Scene, index: usize, view: &View) -> bool {
 pub fn object_mesh(scene: &Scene, index: usize, level: u32) -> Mesh {
     let object = &scene.objects[index];
     match object.shape {
+        Shape::Sphere if ray_casts_sphere(scene, index) => sphere_hull(level),
         Shape::Sphere => sphere(level, object.normals),
         Shape::Teapot => teapot(level),
     }
+}
+
+/// Bands of the hull a ray-cast sphere is drawn on at `"auto"` (224 triangles).
+pub const SPHERE_HULL_BANDS: u32 = 8;
+
+/// Whether object `index` is a sphere ray-cast on its hull (exact normals per fragment).
+#[must_use]
+pub fn ray_casts_sphere(scene: &Scene, index: usize) -> bool {
+    let object = &scene.objects[index];
+    object.shape == Shape::Sphere
+        && object.normals == NormalMethod::Exact
+        && scene.shading == ShadingFrequency::Fragment
 }
 
 /// One object ready to draw: its world-space mesh and its material.
@@ -282,6 +314,62 @@ pub fn draw_objects(scene: &Scene, view: &View) -> Vec<DrawObject> {
         .collect()
 }
 
+/// What an object with `normals = "exact"` needs to shade the surface itself: its shape and
+/// the matrices between its space and the world.
+#[derive(Clone, Copy, Debug)]
+pub struct ExactSurface {
+    shape: Shape,
+    world_from_object: Mat4,
+    object_from_world: Mat4,
+    normal_matrix: Mat3,
+}
+
+impl ExactSurface {
+    /// The exact surface of object `index`, or `None` unless it is shaded per fragment with
+    /// exact normals.
+    #[must_use]
+    pub fn of(scene: &Scene, index: usize) -> Option<Self> {
+        let object = &scene.objects[index];
+        (object.normals == NormalMethod::Exact && scene.shading == ShadingFrequency::Fragment).then(|| {
+            let world_from_object = object.transform().world_from_object();
+            Self {
+                shape: object.shape,
+                world_from_object,
+                object_from_world: world_from_object.inverse(),
+                normal_matrix: object.normal_matrix(),
+            }
+        })
+    }
+
+    /// The world point and normal to shade where the view ray through the mesh point `chord`
+    /// (world space) meets the surface: the sphere is ray-cast on its hull (`None` where the
+    /// ray misses it), the teapot's patch refined from the interpolated (u, v, patch)
+    /// `surface`. See [`exact_sphere_point`] and [`exact_patch_point`].
+    #[must_use]
+    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3) -> Option<(Vec3, Vec3)> {
+        let o = self.object_from_world.transform_point3(chord);
+        let d = self.object_from_world.transform_vector3(view.ray_direction(chord));
+        let point = match self.shape {
+            Shape::Sphere => exact_sphere_point(o, d)?,
+            Shape::Teapot => {
+                let patches = teapot_patches();
+                let patch = &patches[(surface.z.round().max(0.0) as usize).min(patches.len() - 1)];
+                exact_patch_point(patch, o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD)
+            }
+        };
+        Some((
+            self.world_from_object.transform_point3(point.position),
+            self.normal_matrix * point.normal,
+        ))
+    }
+
+    /// Whether the depth comes from the hit rather than the mesh (the sphere's hull).
+    #[must_use]
+    pub fn depth_from_hit(&self) -> bool {
+        self.shape == Shape::Sphere
+    }
+}
+
 /// Converts a colour in [0, 1] to 8 bits, rounding to nearest (no gamma curve).
 #[must_use]
 pub fn to_rgba8(color: Vec3) -> [u8; 4] {
@@ -289,12 +377,13 @@ pub fn to_rgba8(color: Vec3) -> [u8; 4] {
     [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8, 255]
 }
 
-/// The nearest surface under pixel (x, y) of `view`: the object index, the world point, and the
-/// interpolated normal per-fragment shading would use there (the meshes at their current level).
+/// The nearest surface under pixel (x, y) of `view`: the object index, and the world point and
+/// normal per-fragment shading uses there (the meshes at their current level; for
+/// `normals = "exact"` the point on the surface itself, as the renderers find it).
 #[must_use]
 pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
     let (origin, direction) = view.ray(x, y);
-    let mut best: Option<(f32, usize, Vec3, Vec3)> = None;
+    let mut best: Option<(f32, usize, Vec3, Vec3, Vec3)> = None;
     for object in draw_objects(scene, view) {
         let mesh = &object.mesh;
         for t in mesh.indices.chunks_exact(3) {
@@ -307,27 +396,24 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
                 continue;
             };
             if best.is_none_or(|(d, ..)| distance < d) {
-                let normal = (1.0 - u - v) * mesh.normals[a] + u * mesh.normals[b] + v * mesh.normals[c];
-                best = Some((distance, object.index, origin + distance * direction, normal));
+                let weights = [1.0 - u - v, u, v];
+                let blend = |values: &[Vec3]| {
+                    [a, b, c]
+                        .iter()
+                        .zip(weights)
+                        .map(|(&i, w)| w * values.get(i).copied().unwrap_or(Vec3::ZERO))
+                        .sum::<Vec3>()
+                };
+                let (normal, surface) = (blend(&mesh.normals), blend(&mesh.surface));
+                best = Some((distance, object.index, origin + distance * direction, normal, surface));
             }
         }
     }
-    best.map(|(_, index, point, normal)| (index, point, normal))
-}
-
-/// Möller–Trumbore: distance along the ray and barycentrics (u, v) of the hit, if any.
-#[must_use]
-pub fn ray_triangle(origin: Vec3, direction: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, f32, f32)> {
-    let (e1, e2) = (b - a, c - a);
-    let p = direction.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 {
-        return None;
+    let (_, index, point, normal, surface) = best?;
+    match ExactSurface::of(scene, index) {
+        Some(exact) => exact
+            .point(view, point, surface)
+            .map(|(position, normal)| (index, position, normal)),
+        None => Some((index, point, normal)),
     }
-    let s = origin - a;
-    let u = s.dot(p) / det;
-    let q = s.cross(e1);
-    let v = direction.dot(q) / det;
-    let t = e2.dot(q) / det;
-    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, u, v))
 }

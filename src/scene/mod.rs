@@ -14,7 +14,7 @@ pub use validate::{FieldError, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TE
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{SphereNormals, Transform};
+use crate::geometry::{NormalMethod, Transform};
 use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer};
 
 /// Where lighting is computed.
@@ -269,8 +269,9 @@ pub struct ObjectSpec {
     pub rotate_deg: Vec3,
     /// `"auto"` or a level.
     pub tessellation: Tessellation,
-    /// How a sphere's normals are found (ignored for teapots).
-    pub normals: SphereNormals,
+    /// How normals are found: `exact` (default), or for teaching the interpolated vertex normals
+    /// (`gradient`; spheres also `parametric`, `averaged`, `face`).
+    pub normals: NormalMethod,
     /// How normals are carried to world space.
     pub normal_matrix: NormalMatrix,
     /// The material.
@@ -285,7 +286,7 @@ impl Default for ObjectSpec {
             scale: Vec3::ONE,
             rotate_deg: Vec3::ZERO,
             tessellation: Tessellation::Auto,
-            normals: SphereNormals::Gradient,
+            normals: NormalMethod::Exact,
             normal_matrix: NormalMatrix::InverseTranspose,
             material: MaterialSpec::default(),
         }

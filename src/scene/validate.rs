@@ -163,10 +163,18 @@ impl ObjectSpec {
                 format!("{level} is outside the allowed range [{MIN_TESSELLATION}, {MAX_TESSELLATION}] (or \"auto\")"),
             );
         }
-        if self.shape == Shape::Teapot && self.normals != crate::geometry::SphereNormals::Gradient {
+        if self.shape == Shape::Teapot
+            && !matches!(
+                self.normals,
+                crate::geometry::NormalMethod::Exact | crate::geometry::NormalMethod::Gradient
+            )
+        {
             return fail(
                 &format!("{path}.normals"),
-                "applies to spheres only; teapot normals come from the patch partials".to_owned(),
+                format!(
+                    "\"{}\" applies to spheres only; a teapot takes \"exact\" or \"gradient\" (the patch partials at the vertices)",
+                    toml_name(self.normals)
+                ),
             );
         }
         self.material.validate(&format!("{path}.material"))
@@ -203,4 +211,9 @@ impl MaterialSpec {
         }
         Ok(())
     }
+}
+
+/// The scene-file spelling of a normal method.
+fn toml_name(method: crate::geometry::NormalMethod) -> String {
+    format!("{method:?}").to_lowercase()
 }

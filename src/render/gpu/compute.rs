@@ -1,17 +1,44 @@
-//! Evaluates the lighting model on the GPU for a batch of points: what the tests compare with
-//! the Rust core. Runs `shaders/eval.wgsl`, which shares `lighting.wgsl` with the mesh pipeline.
+//! Evaluates the lighting model and the exact surfaces on the GPU for a batch of points: what
+//! the tests compare with the Rust core and geometry. Runs `shaders/eval.wgsl`, which shares
+//! `lighting.wgsl` and `surface.wgsl` with the mesh pipeline.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use wgpu::util::DeviceExt as _;
 
 use super::layout::{GpuFrame, GpuLight, GpuMaterial};
-use super::{EVAL_WGSL, GpuContext, GpuError, LIGHTING_WGSL};
+use super::{EVAL_WGSL, GpuContext, GpuError, LIGHTING_WGSL, SURFACE_WGSL};
+use crate::geometry::SurfacePoint;
 use crate::scene::Scene;
 use crate::shading::Material;
 
-/// The compute pipeline for [`Evaluator::evaluate`].
+/// The compute pipelines for [`Evaluator::evaluate`] and [`Evaluator::exact_points`].
 pub struct Evaluator {
     pipeline: wgpu::ComputePipeline,
+    exact: wgpu::ComputePipeline,
+}
+
+/// One case for [`Evaluator::exact_points`]: a chord point `o` and a view direction `d` in the
+/// shape's space, and for a patch its index and the interpolated (u, v) seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ExactCase {
+    /// The unit sphere ([`crate::geometry::exact_sphere_point`]).
+    Sphere {
+        /// Chord point.
+        o: Vec3,
+        /// View direction.
+        d: Vec3,
+    },
+    /// A teapot patch ([`crate::geometry::exact_patch_point`]).
+    Patch {
+        /// Patch index.
+        patch: usize,
+        /// Chord point.
+        o: Vec3,
+        /// View direction.
+        d: Vec3,
+        /// Interpolated (u, v).
+        seed: Vec2,
+    },
 }
 
 impl Evaluator {
@@ -20,19 +47,62 @@ impl Evaluator {
     pub fn new(context: &GpuContext) -> Self {
         let module = context.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("eval.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(format!("{LIGHTING_WGSL}\n{EVAL_WGSL}").into()),
+            source: wgpu::ShaderSource::Wgsl(eval_shader_source().into()),
         });
-        let pipeline = context
-            .device
-            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("evaluate"),
-                layout: None,
-                module: &module,
-                entry_point: Some("cs_evaluate"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                cache: None,
-            });
-        Self { pipeline }
+        let pipeline = |entry| {
+            context
+                .device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: None,
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    cache: None,
+                })
+        };
+        Self {
+            pipeline: pipeline("cs_evaluate"),
+            exact: pipeline("cs_exact_point"),
+        }
+    }
+
+    /// The exact point and normal of each case, as `fs_fragment_exact` and `fs_sphere_cast`
+    /// find them (`None` where the ray misses the sphere).
+    pub fn exact_points(
+        &self,
+        context: &GpuContext,
+        cases: &[ExactCase],
+    ) -> Result<Vec<Option<SurfacePoint>>, GpuError> {
+        let inputs: Vec<[f32; 4]> = cases
+            .iter()
+            .flat_map(|case| {
+                let (o, d, w, seed) = match *case {
+                    ExactCase::Sphere { o, d } => (o, d, -1.0, Vec2::ZERO),
+                    ExactCase::Patch { patch, o, d, seed } => (o, d, patch as f32, seed),
+                };
+                [
+                    o.extend(w).to_array(),
+                    d.extend(0.0).to_array(),
+                    [seed.x, seed.y, 0.0, 0.0],
+                ]
+            })
+            .collect();
+        let patches = super::patch_control_points();
+        let inputs = [
+            (5, bytemuck::cast_slice::<[f32; 4], u8>(&patches)),
+            (6, bytemuck::cast_slice(&inputs)),
+        ];
+        let values = run(context, &self.exact, &inputs, 7, cases.len() * 2)?;
+        Ok(values
+            .chunks_exact(2)
+            .map(|pair| {
+                (pair[0].w != 0.0).then(|| SurfacePoint {
+                    position: pair[0].truncate(),
+                    normal: pair[1].truncate(),
+                })
+            })
+            .collect())
     }
 
     /// The unclamped colour at each (point, normal) under `scene`'s model, viewer and lights,
@@ -44,80 +114,102 @@ impl Evaluator {
         material: &Material,
         cases: &[(Vec3, Vec3)],
     ) -> Result<Vec<Vec3>, GpuError> {
-        let device = &context.device;
-        let storage = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
-        };
         let frame = GpuFrame::new(scene, Mat4::IDENTITY, scene.lights.len());
         let mut lights: Vec<GpuLight> = scene.lights.iter().map(|l| GpuLight::new(&l.to_light())).collect();
         if lights.is_empty() {
             lights.push(bytemuck::Zeroable::zeroed());
         }
-        let inputs: Vec<[f32; 4]> = cases
+        let points: Vec<[f32; 4]> = cases
             .iter()
             .flat_map(|(p, n)| [p.extend(0.0).to_array(), n.extend(0.0).to_array()])
             .collect();
-        let size = (cases.len() * 16) as u64;
-        let frame_buffer = storage("frame", bytemuck::bytes_of(&frame), wgpu::BufferUsages::UNIFORM);
-        let light_buffer = storage("lights", bytemuck::cast_slice(&lights), wgpu::BufferUsages::STORAGE);
-        let material_buffer = storage(
-            "material",
-            bytemuck::bytes_of(&GpuMaterial::new(material)),
-            wgpu::BufferUsages::STORAGE,
-        );
-        let input_buffer = storage("inputs", bytemuck::cast_slice(&inputs), wgpu::BufferUsages::STORAGE);
-        let output_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("outputs"),
-            size,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        let buffers = [
-            &frame_buffer,
-            &light_buffer,
-            &material_buffer,
-            &input_buffer,
-            &output_buffer,
+        let material = GpuMaterial::new(material);
+        let inputs = [
+            (0, bytemuck::bytes_of(&frame)),
+            (1, bytemuck::cast_slice(&lights)),
+            (2, bytemuck::bytes_of(&material)),
+            (3, bytemuck::cast_slice::<[f32; 4], u8>(&points)),
         ];
-        let entries: Vec<wgpu::BindGroupEntry<'_>> = buffers
-            .iter()
-            .enumerate()
-            .map(|(i, b)| wgpu::BindGroupEntry {
-                binding: i as u32,
-                resource: b.as_entire_binding(),
-            })
-            .collect();
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("evaluate"),
-            layout: &self.pipeline.get_bind_group_layout(0),
-            entries: &entries,
-        });
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("evaluate"),
-        });
-        {
-            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &bind_group, &[]);
-            pass.dispatch_workgroups((cases.len() as u32).div_ceil(64), 1, 1);
-        }
-        encoder.copy_buffer_to_buffer(&output_buffer, 0, &readback, 0, size);
-        context.queue.submit([encoder.finish()]);
-        let mut out = Vec::with_capacity(cases.len());
-        super::read_buffer(device, &readback, |mapped| {
-            let values: &[[f32; 4]] = bytemuck::cast_slice(mapped);
-            out.extend(values.iter().map(|v| Vec3::new(v[0], v[1], v[2])));
-        })?;
-        Ok(out)
+        let values = run(context, &self.pipeline, &inputs, 4, cases.len())?;
+        Ok(values.iter().map(|v| v.truncate()).collect())
     }
+}
+
+/// The compute module's source: the lighting and surface functions, then the entry points.
+#[must_use]
+pub fn eval_shader_source() -> String {
+    format!("{LIGHTING_WGSL}\n{SURFACE_WGSL}\n{EVAL_WGSL}")
+}
+
+/// Runs `pipeline` once per output vec4 (in workgroups of 64) with `inputs` bound at their
+/// bindings (binding 0 as a uniform, the rest as storage) and reads back `count` vec4 from the
+/// storage buffer at `output`.
+fn run(
+    context: &GpuContext,
+    pipeline: &wgpu::ComputePipeline,
+    inputs: &[(u32, &[u8])],
+    output: u32,
+    count: usize,
+) -> Result<Vec<Vec4>, GpuError> {
+    let device = &context.device;
+    let size = (count.max(1) * 16) as u64;
+    let buffers: Vec<(u32, wgpu::Buffer)> = inputs
+        .iter()
+        .map(|&(binding, contents)| {
+            let usage = if binding == 0 {
+                wgpu::BufferUsages::UNIFORM
+            } else {
+                wgpu::BufferUsages::STORAGE
+            };
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("compute input"),
+                contents,
+                usage,
+            });
+            (binding, buffer)
+        })
+        .collect();
+    let output_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("outputs"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut entries: Vec<wgpu::BindGroupEntry<'_>> = buffers
+        .iter()
+        .map(|(binding, buffer)| wgpu::BindGroupEntry {
+            binding: *binding,
+            resource: buffer.as_entire_binding(),
+        })
+        .collect();
+    entries.push(wgpu::BindGroupEntry {
+        binding: output,
+        resource: output_buffer.as_entire_binding(),
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("compute"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("compute") });
+    {
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.dispatch_workgroups((count as u32).div_ceil(64), 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output_buffer, 0, &readback, 0, size);
+    context.queue.submit([encoder.finish()]);
+    let mut out = Vec::with_capacity(count);
+    super::read_buffer(device, &readback, |mapped| {
+        let values: &[[f32; 4]] = bytemuck::cast_slice(mapped);
+        out.extend(values.iter().take(count).map(|&v| Vec4::from_array(v)));
+    })?;
+    Ok(out)
 }

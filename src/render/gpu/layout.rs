@@ -55,6 +55,10 @@ pub struct GpuFrame {
     pub global_ambient: [f32; 4],
     /// Model, convention, light count, viewer.
     pub flags: [u32; 4],
+    /// xyz: the eye; w: 1 perspective, 0 orthographic (view rays for exact surfaces).
+    pub eye: [f32; 4],
+    /// The unit view direction (the orthographic view ray).
+    pub forward: [f32; 4],
 }
 
 /// WGSL `Object`.
@@ -65,6 +69,8 @@ pub struct GpuObject {
     pub world_from_object: [[f32; 4]; 4],
     /// Inverse transpose of the upper 3×3, in the upper 3×3.
     pub normal_matrix: [[f32; 4]; 4],
+    /// The inverse of world_from_object (view rays into the object's space).
+    pub object_from_world: [[f32; 4]; 4],
     /// The object's material.
     pub material: GpuMaterial,
 }
@@ -109,6 +115,8 @@ impl GpuFrame {
     /// Per-frame values of `scene` seen through `view`, with `light_count` lights.
     #[must_use]
     pub fn new(scene: &Scene, clip_from_world: Mat4, light_count: usize) -> Self {
+        let perspective = scene.camera.projection == crate::scene::Projection::Perspective;
+        let forward = (scene.camera.target - scene.camera.eye).normalize_or_zero();
         let (viewer, local) = match scene.viewer {
             ViewerMode::Local => (scene.camera.eye, 1),
             ViewerMode::Infinite => (scene.camera.eye - scene.camera.target, 0),
@@ -123,6 +131,8 @@ impl GpuFrame {
                 light_count as u32,
                 local,
             ],
+            eye: v4(scene.camera.eye, if perspective { 1.0 } else { 0.0 }),
+            forward: v4(forward, 0.0),
         }
     }
 
@@ -141,6 +151,7 @@ impl GpuObject {
         Self {
             world_from_object: transform.world_from_object().to_cols_array_2d(),
             normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
+            object_from_world: transform.world_from_object().inverse().to_cols_array_2d(),
             material: GpuMaterial::new(&object.material()),
         }
     }

@@ -14,13 +14,15 @@ use std::collections::HashMap;
 
 use wgpu::util::DeviceExt as _;
 
-use crate::geometry::SphereNormals;
-use crate::render::{View, object_in_view, object_mesh, tessellation_level};
+use crate::geometry::NormalMethod;
+use crate::render::{View, object_in_view, object_mesh, ray_casts_sphere, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFrame, GpuLight, GpuObject};
 
 /// The lighting functions, shared by every shader module that lights anything.
 pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/lighting.wgsl");
+/// The surfaces themselves (patches, ray/patch, ray/sphere), for exact shading.
+pub const SURFACE_WGSL: &str = include_str!("../../../shaders/surface.wgsl");
 /// The mesh pipeline's entry points.
 pub const MESH_WGSL: &str = include_str!("../../../shaders/mesh.wgsl");
 /// The compute shader that evaluates the model on a buffer of points.
@@ -28,10 +30,19 @@ pub const EVAL_WGSL: &str = include_str!("../../../shaders/eval.wgsl");
 /// Depth buffer format of every pass.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
-/// The mesh shader module's source: the lighting functions followed by the pipeline.
+/// The mesh shader module's source: the lighting and surface functions, then the pipeline.
 #[must_use]
 pub fn mesh_shader_source() -> String {
-    format!("{LIGHTING_WGSL}\n{MESH_WGSL}")
+    format!("{LIGHTING_WGSL}\n{SURFACE_WGSL}\n{MESH_WGSL}")
+}
+
+/// The teapot's control points as the shaders read them: 16 per patch, row-major.
+#[must_use]
+pub fn patch_control_points() -> Vec<[f32; 4]> {
+    crate::geometry::teapot_patches()
+        .iter()
+        .flat_map(|patch| patch.control.iter().flatten().map(|p| p.extend(1.0).to_array()))
+        .collect()
 }
 
 /// Why no GPU renderer could be made.
@@ -113,7 +124,7 @@ pub(crate) fn read_buffer(
 struct MeshKey {
     shape: Shape,
     level: u32,
-    normals: SphereNormals,
+    normals: NormalMethod,
 }
 
 /// A mesh on the GPU.
@@ -237,16 +248,15 @@ pub struct MeshRenderer {
     samples: u32,
     /// Pipelines built so far, one per specialization (built on first use).
     pipelines: HashMap<Specialization, wgpu::RenderPipeline>,
-    /// The specialization of the last prepared frame.
-    specialization: Specialization,
     frame: wgpu::Buffer,
     frame_contents: Option<GpuFrame>,
     lights: Storage<GpuLight>,
     objects: ObjectUniforms,
+    patches: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
-    /// The mesh and the object index of each draw of the last prepared frame.
-    draws: Vec<(MeshKey, usize)>,
+    /// The mesh, the object index and the pipeline of each draw of the last prepared frame.
+    draws: Vec<(MeshKey, usize, Specialization)>,
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
     background: wgpu::Color,
@@ -279,6 +289,7 @@ impl MeshRenderer {
                 entry(0, wgpu::BufferBindingType::Uniform, false),
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }, false),
                 entry(2, wgpu::BufferBindingType::Uniform, true),
+                entry(3, wgpu::BufferBindingType::Storage { read_only: true }, false),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -294,7 +305,12 @@ impl MeshRenderer {
         });
         let lights = Storage::new(device, "lights", 8);
         let objects = ObjectUniforms::new(device, 32);
-        let bind_group = Self::bind(device, &layout, &frame, &lights.buffer, &objects.buffer);
+        let patches = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("teapot patches"),
+            contents: bytemuck::cast_slice(&patch_control_points()),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let bind_group = Self::bind(device, &layout, [&frame, &lights.buffer, &objects.buffer, &patches]);
         Self {
             layout,
             module,
@@ -302,11 +318,11 @@ impl MeshRenderer {
             format,
             samples,
             pipelines: HashMap::new(),
-            specialization: Specialization::default(),
             frame,
             frame_contents: None,
             lights,
             objects,
+            patches,
             bind_group,
             meshes: HashMap::new(),
             draws: Vec::new(),
@@ -318,13 +334,9 @@ impl MeshRenderer {
         }
     }
 
-    fn bind(
-        device: &wgpu::Device,
-        layout: &wgpu::BindGroupLayout,
-        frame: &wgpu::Buffer,
-        lights: &wgpu::Buffer,
-        objects: &wgpu::Buffer,
-    ) -> wgpu::BindGroup {
+    /// The bind group of the frame uniforms, lights, objects and patches.
+    fn bind(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, buffers: [&wgpu::Buffer; 4]) -> wgpu::BindGroup {
+        let [frame, lights, objects, patches] = buffers;
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("mesh bindings"),
             layout,
@@ -344,6 +356,10 @@ impl MeshRenderer {
                         offset: 0,
                         size: wgpu::BufferSize::new(size_of::<GpuObject>() as u64),
                     }),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: patches.as_entire_binding(),
                 },
             ],
         })
@@ -386,9 +402,7 @@ impl MeshRenderer {
             self.bind_group = Self::bind(
                 device,
                 &self.layout,
-                &self.frame,
-                &self.lights.buffer,
-                &self.objects.buffer,
+                [&self.frame, &self.lights.buffer, &self.objects.buffer, &self.patches],
             );
         }
         self.draws.clear();
@@ -398,10 +412,13 @@ impl MeshRenderer {
                 continue;
             }
             let level = tessellation_level(scene, index, view);
-            let normals = if object.shape == Shape::Sphere {
-                object.normals
-            } else {
-                SphereNormals::Gradient
+            // Meshes are shared by every object that would build the same one: the teapot's
+            // does not depend on the method, the exact sphere's is its hull per fragment and
+            // the gradient mesh per vertex.
+            let normals = match (object.shape, object.normals) {
+                (Shape::Teapot, _) => NormalMethod::Gradient,
+                (Shape::Sphere, NormalMethod::Exact) if !ray_casts_sphere(scene, index) => NormalMethod::Gradient,
+                (Shape::Sphere, n) => n,
             };
             let key = MeshKey {
                 shape: object.shape,
@@ -415,34 +432,43 @@ impl MeshRenderer {
                 .or_insert_with(|| upload_mesh(device, scene, index, level));
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
-            self.draws.push((key, index));
+            let surface = match (scene.shading, object.normals, object.shape) {
+                (ShadingFrequency::Fragment, NormalMethod::Exact, Shape::Sphere) => Surface::ExactSphere,
+                (ShadingFrequency::Fragment, NormalMethod::Exact, Shape::Teapot) => Surface::ExactTeapot,
+                _ => Surface::Interpolated,
+            };
+            let specialization = Specialization {
+                frequency: scene.shading,
+                flags: [frame.flags[0], frame.flags[1], frame.flags[3]],
+                surface,
+            };
+            let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
+            self.pipelines
+                .entry(specialization)
+                .or_insert_with_key(|key| build_pipeline(device, module, layout, format, samples, key));
+            self.draws.push((key, index, specialization));
         }
         let frame_number = self.frame_number;
         self.meshes
             .retain(|_, m| frame_number - m.last_used < MESH_CACHE_FRAMES);
-        self.specialization = Specialization {
-            frequency: scene.shading,
-            flags: [frame.flags[0], frame.flags[1], frame.flags[3]],
-        };
-        let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
-        self.pipelines
-            .entry(self.specialization)
-            .or_insert_with_key(|key| build_pipeline(device, module, layout, format, samples, key));
         let [r, g, b] = scene.background.to_array().map(f64::from);
         self.background = wgpu::Color { r, g, b, a: 1.0 };
     }
 
     /// Records the draws of the last prepared frame.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        let Some(pipeline) = self.pipelines.get(&self.specialization) else {
-            return;
-        };
-        pass.set_pipeline(pipeline);
         // One draw per object, its transform and material bound by a dynamic offset; objects
-        // that share a mesh share its buffers, bound again only when the mesh changes.
+        // that share a mesh or a pipeline share it, bound again only when it changes.
         let mut bound: Option<&MeshKey> = None;
-        for (key, index) in &self.draws {
-            let Some(mesh) = self.meshes.get(key) else { continue };
+        let mut bound_pipeline: Option<&Specialization> = None;
+        for (key, index, specialization) in &self.draws {
+            let (Some(mesh), Some(pipeline)) = (self.meshes.get(key), self.pipelines.get(specialization)) else {
+                continue;
+            };
+            if bound_pipeline != Some(specialization) {
+                pass.set_pipeline(pipeline);
+                bound_pipeline = Some(specialization);
+            }
             if bound != Some(key) {
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -454,13 +480,26 @@ impl MeshRenderer {
     }
 }
 
-/// What a mesh pipeline is specialized for: the shading frequency (which entry points) and the
-/// model, convention and viewer flags of `GpuFrame` (the WGSL override constants MODEL,
-/// CONVENTION and VIEWER), so the shader's branches on them fold away.
+/// Where a per-fragment pipeline takes its point and normal.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+enum Surface {
+    /// Interpolated from the vertices.
+    #[default]
+    Interpolated,
+    /// The exact sphere, ray-cast on its hull with the depth of the hit (`fs_sphere_cast`).
+    ExactSphere,
+    /// The exact teapot patch, by ray/patch Newton steps (`fs_fragment_exact`).
+    ExactTeapot,
+}
+
+/// What a mesh pipeline is specialized for: the shading frequency and surface (which entry
+/// points) and the model, convention and viewer flags of `GpuFrame` (the WGSL override
+/// constants MODEL, CONVENTION and VIEWER), so the shader's branches on them fold away.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 struct Specialization {
     frequency: ShadingFrequency,
     flags: [u32; 3],
+    surface: Surface,
 }
 
 fn build_pipeline(
@@ -471,9 +510,11 @@ fn build_pipeline(
     samples: u32,
     key: &Specialization,
 ) -> wgpu::RenderPipeline {
-    let (vs, fs) = match key.frequency {
-        ShadingFrequency::Fragment => ("vs_fragment_lit", "fs_fragment_lit"),
-        ShadingFrequency::Vertex => ("vs_vertex_lit", "fs_vertex_lit"),
+    let (vs, fs) = match (key.frequency, key.surface) {
+        (ShadingFrequency::Fragment, Surface::Interpolated) => ("vs_fragment_lit", "fs_fragment_lit"),
+        (ShadingFrequency::Fragment, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_cast"),
+        (ShadingFrequency::Fragment, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
+        (ShadingFrequency::Vertex, _) => ("vs_vertex_lit", "fs_vertex_lit"),
     };
     let [model, convention, viewer] = key.flags.map(f64::from);
     let constants = [("MODEL", model), ("CONVENTION", convention), ("VIEWER", viewer)];
@@ -489,9 +530,9 @@ fn build_pipeline(
             entry_point: Some(vs),
             compilation_options: options.clone(),
             buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: 24,
+                array_stride: size_of::<[f32; 9]>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
             })],
         },
         primitive: wgpu::PrimitiveState {
@@ -522,11 +563,15 @@ fn build_pipeline(
 
 fn upload_mesh(device: &wgpu::Device, scene: &Scene, index: usize, level: u32) -> GpuMesh {
     let mesh = object_mesh(scene, index, level);
-    let vertices: Vec<[f32; 6]> = mesh
+    let vertices: Vec<[f32; 9]> = mesh
         .positions
         .iter()
         .zip(&mesh.normals)
-        .map(|(p, n)| [p.x, p.y, p.z, n.x, n.y, n.z])
+        .enumerate()
+        .map(|(i, (p, n))| {
+            let s = mesh.surface.get(i).copied().unwrap_or(glam::Vec3::ZERO);
+            [p.x, p.y, p.z, n.x, n.y, n.z, s.x, s.y, s.z]
+        })
         .collect();
     GpuMesh {
         vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {

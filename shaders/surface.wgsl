@@ -1,0 +1,173 @@
+// The surfaces themselves, the WGSL twin of src/geometry/bezier.rs and src/geometry/ray.rs:
+// bicubic patches with their partials and limit normal, ray/patch Newton steps and ray/sphere,
+// and the exact point a fragment shades. Same names, same order of operations; the compute
+// parity test in tests/gpu.rs holds them to the Rust functions. A module that includes this
+// file declares s_patches (16 control points per patch, row-major, xyz).
+
+struct SurfaceDerivatives {
+    p: vec3<f32>,
+    du: vec3<f32>,
+    dv: vec3<f32>,
+    duv: vec3<f32>,
+}
+
+struct SurfacePoint {
+    position: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+// Below this ratio |∂p/∂u × ∂p/∂v| / max(|∂p/∂u|, |∂p/∂v|)², the cross product counts as zero.
+const DEGENERATE_RATIO: f32 = 1.0e-5;
+// Newton steps a fragment spends on the ray/patch equation, and the residual that counts as
+// converged (FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE in ray.rs).
+const FRAGMENT_NEWTON_STEPS: u32 = 2u;
+const FRAGMENT_NEWTON_TOLERANCE: f32 = 1.0e-3;
+
+fn control_point(patch_index: u32, row: u32, column: u32) -> vec3<f32> {
+    return s_patches[patch_index * 16u + row * 4u + column].xyz;
+}
+
+// One step of de Casteljau's construction, exact between equal points.
+fn lerp_exact(a: vec3<f32>, b: vec3<f32>, t: f32) -> vec3<f32> {
+    if all(a == b) {
+        return a;
+    }
+    return a * (1.0 - t) + b * t;
+}
+
+fn de_casteljau(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, t: f32) -> vec3<f32> {
+    let a = lerp_exact(c0, c1, t);
+    let b = lerp_exact(c1, c2, t);
+    let d = lerp_exact(c2, c3, t);
+    return lerp_exact(lerp_exact(a, b, t), lerp_exact(b, d, t), t);
+}
+
+// The cubic Bernstein polynomials B0..B3 at t.
+fn bernstein(t: f32) -> vec4<f32> {
+    let s = 1.0 - t;
+    return vec4<f32>(s * s * s, 3.0 * t * s * s, 3.0 * t * t * s, t * t * t);
+}
+
+// dB0/dt..dB3/dt at t.
+fn bernstein_derivative(t: f32) -> vec4<f32> {
+    let s = 1.0 - t;
+    return vec4<f32>(-3.0 * s * s, 3.0 * s * (s - 2.0 * t), 3.0 * t * (2.0 * s - t), 3.0 * t * t);
+}
+
+// p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v of patch `patch` at (u, v) (BicubicPatch::evaluate).
+fn evaluate_patch(patch_index: u32, u: f32, v: f32) -> SurfaceDerivatives {
+    let bu = bernstein(u);
+    let du = bernstein_derivative(u);
+    let bv = bernstein(v);
+    let dv = bernstein_derivative(v);
+    var rows: array<vec3<f32>, 4>;
+    var out = SurfaceDerivatives(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    for (var i = 0u; i < 4u; i = i + 1u) {
+        let c0 = control_point(patch_index, i, 0u);
+        let c1 = control_point(patch_index, i, 1u);
+        let c2 = control_point(patch_index, i, 2u);
+        let c3 = control_point(patch_index, i, 3u);
+        rows[i] = de_casteljau(c0, c1, c2, c3, u);
+        let along_u = du.x * c0 + du.y * c1 + du.z * c2 + du.w * c3;
+        let across = bu.x * c0 + bu.y * c1 + bu.z * c2 + bu.w * c3;
+        out.du = out.du + bv[i] * along_u;
+        out.dv = out.dv + dv[i] * across;
+        out.duv = out.duv + dv[i] * along_u;
+    }
+    out.p = de_casteljau(rows[0], rows[1], rows[2], rows[3], v);
+    return out;
+}
+
+// +1 at the low end of the parameter domain, −1 at the high end (inward_sign).
+fn inward_sign(t: f32) -> f32 {
+    return select(1.0, -1.0, t >= 1.0);
+}
+
+// Unit normal along ∂p/∂u × ∂p/∂v, with the limit normal where the cross product vanishes
+// (parametric_normal); w = 0 when no derivative helps.
+fn parametric_normal(d: SurfaceDerivatives, inward: vec2<f32>) -> vec4<f32> {
+    let cross_product = cross(d.du, d.dv);
+    let scale = max(dot(d.du, d.du), dot(d.dv, d.dv));
+    if length(cross_product) > DEGENERATE_RATIO * scale {
+        return safe_normalize(cross_product);
+    }
+    if dot(d.dv, d.dv) < dot(d.du, d.du) {
+        return safe_normalize(inward.x * cross(d.du, d.duv));
+    }
+    return safe_normalize(inward.y * cross(d.duv, d.dv));
+}
+
+// The patch's point and unit normal at uv (patch_point); +y where no normal exists.
+fn patch_point(patch_index: u32, uv: vec2<f32>, outward: f32) -> SurfacePoint {
+    let d = evaluate_patch(patch_index, uv.x, uv.y);
+    let n = parametric_normal(d, vec2<f32>(inward_sign(uv.x), inward_sign(uv.y)));
+    return SurfacePoint(d.p, select(vec3<f32>(0.0, 1.0, 0.0), outward * n.xyz, n.w != 0.0));
+}
+
+// `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters clamped to
+// the patch (ray_patch): xy the parameters, z the residual, w = 0 when the Jacobian was singular.
+fn ray_patch(patch_index: u32, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32) -> vec4<f32> {
+    var uv = clamp(start, vec2<f32>(0.0), vec2<f32>(1.0));
+    var t = 0.0;
+    for (var k = 0u; k < steps; k = k + 1u) {
+        let s = evaluate_patch(patch_index, uv.x, uv.y);
+        let f = s.p - (o + t * d);
+        // The inverse of [∂p/∂u, ∂p/∂v, −d] by cross products, as glam's Mat3::inverse.
+        let c = -d;
+        let r0 = cross(s.dv, c);
+        let r1 = cross(c, s.du);
+        let r2 = cross(s.du, s.dv);
+        let det = dot(c, r2);
+        if abs(det) < 1.0e-12 {
+            return vec4<f32>(uv, 0.0, 0.0);
+        }
+        let step = vec3<f32>(dot(r0, -f), dot(r1, -f), dot(r2, -f)) * (1.0 / det);
+        uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
+        t = t + step.z;
+    }
+    let residual = length(evaluate_patch(patch_index, uv.x, uv.y).p - (o + t * d));
+    return vec4<f32>(uv, residual, 1.0);
+}
+
+// The patch point the view ray through chord point o (direction d, object space) hits, by
+// FRAGMENT_NEWTON_STEPS Newton steps from seed; the point at seed where the solve fails
+// (exact_patch_point).
+fn exact_patch_point(patch_index: u32, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfacePoint {
+    let start = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
+    let solved = ray_patch(patch_index, o, d, start, FRAGMENT_NEWTON_STEPS);
+    let converged = solved.w != 0.0 && solved.z < FRAGMENT_NEWTON_TOLERANCE;
+    return patch_point(patch_index, select(start, solved.xy, converged), outward);
+}
+
+// Both roots t0 ≤ t1 of |o + t d| = 1 in xy, z = 0 when they are not real (ray_unit_sphere).
+fn ray_unit_sphere(o: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
+    let a = dot(d, d);
+    let half_b = dot(o, d);
+    let c = dot(o, o) - 1.0;
+    let discriminant = half_b * half_b - a * c;
+    if !(discriminant >= 0.0 && a > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let root = sqrt(discriminant);
+    return vec3<f32>((-half_b - root) / a, (-half_b + root) / a, 1.0);
+}
+
+// v normalized, or `fallback` when it has no direction (glam's normalize_or).
+fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let n = safe_normalize(v);
+    return select(fallback, n.xyz, n.w != 0.0);
+}
+
+struct SphereHit {
+    point: SurfacePoint,
+    hit: bool,
+}
+
+// Where the view ray through o (direction d, object space) enters the unit sphere, with the
+// gradient normal n = p; hit = false where it misses (exact_sphere_point).
+fn exact_sphere_point(o: vec3<f32>, d: vec3<f32>) -> SphereHit {
+    let roots = ray_unit_sphere(o, d);
+    let position = o + roots.x * d;
+    let point = SurfacePoint(position, normalize_or(position, vec3<f32>(0.0, 1.0, 0.0)));
+    return SphereHit(point, roots.z != 0.0);
+}

@@ -1,0 +1,167 @@
+//! A renderer on a thread and device of its own: the viewport hands it the latest scene and
+//! size, it draws offscreen and reads the picture back, so a slow frame never blocks the panel.
+//! A request replaced before the thread takes it is never drawn (it was stale before it began).
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex, PoisonError};
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+use crate::render::gpu::layout::{GpuFrame, GpuObject};
+use crate::render::gpu::{GpuContext, Offscreen};
+use crate::scene::Scene;
+
+/// Which kind of picture a request is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quality {
+    /// Drawn while the scene changes: one sample per pixel, maybe at reduced resolution.
+    Draft,
+    /// The full-quality frame (MSAA when on).
+    Full,
+}
+
+/// What to draw: a scene at a size in pixels with a number of samples per pixel.
+#[derive(Clone, Debug)]
+pub struct Request {
+    /// Draft or full.
+    pub quality: Quality,
+    /// The viewport's size in pixels the picture will fill.
+    pub viewport: [u32; 2],
+    /// Increases with every request the viewport makes, so a newer picture always wins.
+    pub sequence: u64,
+    /// The scene.
+    pub scene: Arc<Scene>,
+    /// Width and height in pixels.
+    pub size: [u32; 2],
+    /// 1, or 4 for MSAA.
+    pub samples: u32,
+}
+
+/// A finished picture and what it cost.
+pub struct Drawn {
+    /// What was asked for.
+    pub request: Request,
+    /// The picture, or why reading it back failed.
+    pub image: Result<egui::ColorImage, String>,
+    /// Milliseconds from the start of the draw to the picture in memory.
+    pub ms: f64,
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// The frame uniforms and object uniforms the shaders received (for tests and the label).
+    pub uploaded: (Option<GpuFrame>, Vec<GpuObject>),
+}
+
+#[derive(Default)]
+struct Shared {
+    pending: Mutex<Option<Request>>,
+    wake: Condvar,
+    done: Mutex<Option<Drawn>>,
+    drawing: AtomicBool,
+    stop: AtomicBool,
+}
+
+/// The drawing thread and its mailbox.
+pub struct Drawer {
+    shared: Arc<Shared>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl Drawer {
+    /// Starts the thread; it draws with `context` and asks `repaint` for a frame when a
+    /// picture is ready.
+    #[must_use]
+    pub fn spawn(name: &str, context: GpuContext, repaint: egui::Context) -> Self {
+        let shared = Arc::new(Shared::default());
+        let thread = {
+            let shared = Arc::clone(&shared);
+            std::thread::Builder::new()
+                .name(name.to_owned())
+                .spawn(move || draw_loop(&shared, &context, &repaint))
+                .ok()
+        };
+        Self { shared, thread }
+    }
+
+    /// Asks for `request`, replacing one not yet begun.
+    pub fn request(&self, request: Request) {
+        *self.shared.pending.lock().unwrap_or_else(PoisonError::into_inner) = Some(request);
+        self.shared.wake.notify_one();
+    }
+
+    /// The picture finished since the last call, if any.
+    #[must_use]
+    pub fn take(&self) -> Option<Drawn> {
+        self.shared.done.lock().unwrap_or_else(PoisonError::into_inner).take()
+    }
+
+    /// Whether a request is waiting, being drawn, or drawn and not yet taken.
+    #[must_use]
+    pub fn busy(&self) -> bool {
+        self.shared.drawing.load(Ordering::Acquire)
+            || self
+                .shared
+                .pending
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .is_some()
+            || self
+                .shared
+                .done
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .is_some()
+    }
+}
+
+impl Drop for Drawer {
+    fn drop(&mut self) {
+        self.shared.stop.store(true, Ordering::Release);
+        self.shared.wake.notify_one();
+        if let Some(thread) = self.thread.take() {
+            thread.join().ok();
+        }
+    }
+}
+
+/// Waits for a request, draws it, hands the picture over; until told to stop.
+fn draw_loop(shared: &Shared, context: &GpuContext, repaint: &egui::Context) {
+    let mut offscreens: HashMap<u32, Offscreen> = HashMap::new();
+    loop {
+        let request = {
+            let mut pending = shared.pending.lock().unwrap_or_else(PoisonError::into_inner);
+            loop {
+                if shared.stop.load(Ordering::Acquire) {
+                    return;
+                }
+                if let Some(request) = pending.take() {
+                    shared.drawing.store(true, Ordering::Release);
+                    break request;
+                }
+                pending = shared.wake.wait(pending).unwrap_or_else(PoisonError::into_inner);
+            }
+        };
+        let offscreen = offscreens
+            .entry(request.samples)
+            .or_insert_with(|| Offscreen::with_samples(context.clone(), request.samples));
+        let start = Instant::now();
+        let [width, height] = request.size;
+        let image = offscreen
+            .render(&request.scene, width, height)
+            .map(|image| egui::ColorImage::from_rgba_unmultiplied([width as usize, height as usize], image.as_raw()))
+            .map_err(|e| e.to_string());
+        let ms = start.elapsed().as_secs_f64() * 1e3;
+        let renderer = offscreen.renderer();
+        let (frame, _, objects) = renderer.uploaded();
+        let drawn = Drawn {
+            request,
+            image,
+            ms,
+            triangles: renderer.triangle_count(),
+            uploaded: (frame, objects.to_vec()),
+        };
+        *shared.done.lock().unwrap_or_else(PoisonError::into_inner) = Some(drawn);
+        shared.drawing.store(false, Ordering::Release);
+        repaint.request_repaint();
+    }
+}

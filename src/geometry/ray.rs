@@ -1,0 +1,118 @@
+//! Rays against the surfaces themselves: triangles, the unit sphere and bicubic patches, and
+//! the exact surface point a renderer shades where a view ray crosses a tessellated chord.
+//! One definition each: the CPU renderer, the ground truth and picking call these, and
+//! `shaders/surface.wgsl` mirrors [`exact_sphere_point`] and [`exact_patch_point`].
+
+use glam::{Mat3, Vec2, Vec3};
+
+use super::bezier::inward_sign;
+use super::{BicubicPatch, parametric_normal};
+
+/// Möller–Trumbore: distance along the ray and barycentrics (u, v) of the hit, if any.
+#[must_use]
+pub fn ray_triangle(origin: Vec3, direction: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, f32, f32)> {
+    let (e1, e2) = (b - a, c - a);
+    let p = direction.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = origin - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = direction.dot(q) / det;
+    let t = e2.dot(q) / det;
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, u, v))
+}
+
+/// Both roots t0 ≤ t1 of |o + t d| = 1 (the ray meets the unit sphere), if real.
+#[must_use]
+pub fn ray_unit_sphere(o: Vec3, d: Vec3) -> Option<(f32, f32)> {
+    let a = d.dot(d);
+    let half_b = o.dot(d);
+    let c = o.dot(o) - 1.0;
+    let discriminant = half_b * half_b - a * c;
+    if !(discriminant >= 0.0 && a > 0.0) {
+        return None;
+    }
+    let root = discriminant.sqrt();
+    Some(((-half_b - root) / a, (-half_b + root) / a))
+}
+
+/// Newton's method on p(u, v) − (o + t d) = 0 from (`start`, t = 0): `steps` steps, the
+/// parameters clamped to the patch. Returns (u, v) and the residual |p(u, v) − (o + t d)| at
+/// the last iterate, or `None` when the Jacobian [∂p/∂u, ∂p/∂v, −d] is singular. Always the
+/// same number of steps, so the residual only judges the result (no threshold decides how far
+/// rounding may carry it).
+#[must_use]
+pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32) -> Option<(Vec2, f32)> {
+    let mut uv = start.clamp(Vec2::ZERO, Vec2::ONE);
+    let mut t = 0.0;
+    for _ in 0..steps {
+        let s = patch.evaluate(uv.x, uv.y);
+        let f = s.p - (o + t * d);
+        let jacobian = Mat3::from_cols(s.du, s.dv, -d);
+        if jacobian.determinant().abs() < 1e-12 {
+            return None;
+        }
+        let step = jacobian.inverse() * (-f);
+        uv = (uv + Vec2::new(step.x, step.y)).clamp(Vec2::ZERO, Vec2::ONE);
+        t += step.z;
+    }
+    let residual = (patch.evaluate(uv.x, uv.y).p - (o + t * d)).length();
+    Some((uv, residual))
+}
+
+/// A surface point and its unit normal, in the shape's own space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The point.
+    pub position: Vec3,
+    /// The unit normal there (outward).
+    pub normal: Vec3,
+}
+
+/// Where the view ray through `o` (direction `d`, object space) enters the unit sphere, with
+/// its gradient normal n = p; `None` where it misses. `o` may lie anywhere on the ray (on a
+/// hull around the sphere, or on a chord inside it): the entry is the smaller root.
+#[must_use]
+pub fn exact_sphere_point(o: Vec3, d: Vec3) -> Option<SurfacePoint> {
+    let (t0, _) = ray_unit_sphere(o, d)?;
+    let position = o + t0 * d;
+    Some(SurfacePoint {
+        position,
+        normal: position.normalize_or(Vec3::Y),
+    })
+}
+
+/// Newton steps a fragment spends on the ray/patch equation.
+pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
+/// Largest residual (object units, the teapot spans 2) at which a fragment's Newton solve
+/// counts as converged: it only tells a solve that found the surface from one that left the
+/// patch or diverged, so it sits far above rounding and far below a pixel.
+pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
+
+/// The point of the patch that the view ray through the chord point `o` (direction `d`,
+/// object space) hits, by [`FRAGMENT_NEWTON_STEPS`] Newton steps from the interpolated
+/// parameters `seed`, and the patch normal there (limit normal at collapsed edges, `outward`
+/// = +1 or −1 for the data's orientation). Where the solve leaves the patch, does not converge
+/// or meets a singular Jacobian, the point and normal at `seed` itself.
+#[must_use]
+pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> SurfacePoint {
+    let seed = seed.clamp(Vec2::ZERO, Vec2::ONE);
+    let solved = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS)
+        .filter(|&(_, residual)| residual < FRAGMENT_NEWTON_TOLERANCE)
+        .map_or(seed, |(uv, _)| uv);
+    patch_point(patch, solved, outward)
+}
+
+/// The patch's point and unit normal at `uv` (limit normal at collapsed edges).
+#[must_use]
+pub fn patch_point(patch: &BicubicPatch, uv: Vec2, outward: f32) -> SurfacePoint {
+    let d = patch.evaluate(uv.x, uv.y);
+    let inward = Vec2::new(inward_sign(uv.x), inward_sign(uv.y));
+    SurfacePoint {
+        position: d.p,
+        normal: parametric_normal(&d, inward).map_or(Vec3::Y, |n| outward * n),
+    }
+}
