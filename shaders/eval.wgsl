@@ -23,6 +23,11 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
 // The exact surface points of a buffer of cases: the GPU side of the surface parity test.
 // Prefixed with surface.wgsl too, so it runs the same functions as fs_fragment_exact.
 @group(0) @binding(5) var<storage, read> s_patches: array<vec4<f32>>;
+
+// Control point (row, column) of patch `patch_index`.
+fn control_point(patch_index: u32, row: u32, column: u32) -> vec3<f32> {
+    return s_patches[patch_index * 16u + row * 4u + column].xyz;
+}
 // Three vec4 per case: o (xyz; w: patch index, or −1 for the unit sphere), d (xyz), seed (xy).
 @group(0) @binding(6) var<storage, read> s_cases: array<vec4<f32>>;
 // Two vec4 per case: the point (w = 0 where the ray misses the sphere) and its normal.

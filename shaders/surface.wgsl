@@ -2,7 +2,10 @@
 // bicubic patches with their partials and limit normal, ray/patch Newton steps and ray/sphere,
 // and the exact point a fragment shades. Same names, same order of operations; the compute
 // parity test in tests/gpu.rs holds them to the Rust functions. A module that includes this
-// file declares s_patches (16 control points per patch, row-major, xyz).
+// file defines control_point(patch_index, row, column): the mesh pipeline from the patch of
+// the draw (a uniform: lavapipe gathers a storage array indexed per fragment lane by lane, and
+// exact frames took 3.4x as long as interpolated ones that way), the compute shader from a
+// storage array of every patch.
 
 struct SurfaceDerivatives {
     p: vec3<f32>,
@@ -23,16 +26,9 @@ const DEGENERATE_RATIO: f32 = 1.0e-5;
 const FRAGMENT_NEWTON_STEPS: u32 = 2u;
 const FRAGMENT_NEWTON_TOLERANCE: f32 = 1.0e-3;
 
-fn control_point(patch_index: u32, row: u32, column: u32) -> vec3<f32> {
-    return s_patches[patch_index * 16u + row * 4u + column].xyz;
-}
-
 // One step of de Casteljau's construction, exact between equal points.
 fn lerp_exact(a: vec3<f32>, b: vec3<f32>, t: f32) -> vec3<f32> {
-    if all(a == b) {
-        return a;
-    }
-    return a * (1.0 - t) + b * t;
+    return select(a * (1.0 - t) + b * t, a, all(a == b));
 }
 
 fn de_casteljau(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, t: f32) -> vec3<f32> {

@@ -23,16 +23,17 @@ pub struct Method {
     pub model: Model,
     /// Per vertex or per fragment.
     pub shading: ShadingFrequency,
-    /// Sphere normals (the scene's own when it has no sphere).
+    /// Normal method (a teapot takes exact or gradient; a sphere any).
     pub normals: NormalMethod,
 }
 
 impl Method {
-    /// Short label, e.g. `Blinn fragment gradient`.
+    /// Short label, e.g. `Blinn fragment gradient`; per vertex on a scene without spheres the
+    /// normal method is left out (the teapot's vertex normals are its partials either way).
     #[must_use]
     pub fn label(&self, spheres: bool) -> String {
         let base = format!("{:?} {:?}", self.model, self.shading).to_lowercase();
-        if spheres {
+        if spheres || self.shading == ShadingFrequency::Fragment {
             format!("{base} {:?}", self.normals).to_lowercase()
         } else {
             base
@@ -75,31 +76,36 @@ pub fn configure(scene: &Scene, method: Method, level: Option<u32>) -> Scene {
     s.shading = method.shading;
     for object in &mut s.objects {
         object.tessellation = level.map_or(Tessellation::Auto, |l| Tessellation::Level(i64::from(l)));
-        if object.shape == Shape::Sphere {
+        if object.shape == Shape::Sphere || matches!(method.normals, NormalMethod::Exact | NormalMethod::Gradient) {
             object.normals = method.normals;
         }
     }
     s
 }
 
-/// Every method the scene can be drawn with.
+/// Every method the scene can be drawn with (exact normals per fragment only: per vertex
+/// they are the gradient's).
 #[must_use]
 pub fn methods(scene: &Scene) -> Vec<Method> {
     let spheres = scene.objects.iter().any(|o| o.shape == Shape::Sphere);
     let normals: &[NormalMethod] = if spheres {
         &[
+            NormalMethod::Exact,
             NormalMethod::Gradient,
             NormalMethod::Parametric,
             NormalMethod::Averaged,
             NormalMethod::Face,
         ]
     } else {
-        &[NormalMethod::Gradient]
+        &[NormalMethod::Exact, NormalMethod::Gradient]
     };
     let mut out = Vec::new();
     for model in [Model::Phong, Model::Blinn] {
         for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
             for &n in normals {
+                if shading == ShadingFrequency::Vertex && n == NormalMethod::Exact {
+                    continue;
+                }
                 out.push(Method {
                     model,
                     shading,

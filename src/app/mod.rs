@@ -26,7 +26,8 @@ pub struct Options {
     /// Ignore and do not write the persisted state (tests, screenshots).
     pub ephemeral: bool,
     /// Append a line per picture the viewport puts on show to this file (seconds since start,
-    /// draft or full, size, milliseconds): how the viewport's update rate is measured.
+    /// draft or full, size, milliseconds) and one per UI frame: how the viewport's update rate
+    /// is measured.
     pub frame_log: Option<PathBuf>,
     /// Set when the `--screenshot` could not be written, so the command exits non-zero.
     pub screenshot_failed: std::sync::Arc<std::sync::atomic::AtomicBool>,

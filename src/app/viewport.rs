@@ -19,7 +19,10 @@ use crate::scene::{Camera, Projection, Scene};
 
 /// How long the scene must stay unchanged before the full-quality frame is drawn.
 pub const SETTLE: Duration = Duration::from_millis(250);
-/// Milliseconds a draft frame may take (drawn and read back): about 30 updates a second.
+/// Milliseconds a draft frame may take (drawn and read back): about 30 updates a second. Not
+/// raised to the window's own frame interval where that is longer: on a CPU rasterizer the
+/// draft shares the cores with the window, and larger drafts slowed it further (measured on
+/// the plate under Xvfb: 13.2 updates a second at this budget, 9.3 following the interval).
 const DRAFT_BUDGET_MS: f64 = 25.0;
 /// The smallest fraction of the viewport's resolution a draft is drawn at.
 const MIN_DRAFT_SCALE: f32 = 0.25;
@@ -70,7 +73,8 @@ pub struct Viewport {
 impl Viewport {
     /// Builds the renderers: one on eframe's device, and two drawing threads each with a device
     /// of its own (eframe's when no other can be opened). `log`, if given, gets a line per
-    /// picture put on show (seconds since start, quality, size, milliseconds).
+    /// picture put on show (seconds since start, quality, size, milliseconds) and one per UI
+    /// frame (seconds since start, `Ui`).
     #[must_use]
     pub fn new(
         render_state: &eframe::egui_wgpu::RenderState,
@@ -179,6 +183,9 @@ impl Viewport {
         let size = [pixels.x.round().max(1.0) as u32, pixels.y.round().max(1.0) as u32];
         let pointer_down = ui.input(|i| i.pointer.any_down());
         self.schedule(ui.ctx(), drawn, size, pointer_down);
+        if let Some((file, start)) = &mut self.log {
+            writeln!(file, "{:.4} Ui", start.elapsed().as_secs_f64()).ok();
+        }
         if let Some(texture) = &self.texture {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
             ui.painter().image(texture.id(), rect, uv, egui::Color32::WHITE);
@@ -267,14 +274,24 @@ impl Viewport {
         }
     }
 
-    /// Puts a finished picture on show unless a newer one already is; adapts the draft scale.
+    /// Puts a finished picture on show unless a newer one, or the full picture of the same
+    /// scene, already is; adapts the draft scale.
     fn receive(&mut self, ctx: &egui::Context, drawn: Drawn, now: Instant) {
         let quality = drawn.request.quality;
         if quality == Quality::Draft {
             let scale = self.draft_scale * (DRAFT_BUDGET_MS / drawn.ms.max(1e-3)).sqrt() as f32;
             self.draft_scale = ((scale / DRAFT_SCALE_STEP).floor() * DRAFT_SCALE_STEP).clamp(MIN_DRAFT_SCALE, 1.0);
         }
-        if self.shown.as_ref().is_some_and(|s| s.sequence > drawn.request.sequence) {
+        let replaces = match &self.shown {
+            None => true,
+            // Of one scene and size, only the full picture replaces the draft: a draft asked for
+            // after the full frame (a new draft scale) must not hide it, whichever comes first.
+            Some(s) if Arc::ptr_eq(&s.scene, &drawn.request.scene) && s.size == drawn.request.viewport => {
+                quality == Quality::Full && s.quality == Quality::Draft
+            }
+            Some(s) => drawn.request.sequence > s.sequence,
+        };
+        if !replaces {
             return;
         }
         let image = match drawn.image {
