@@ -20,16 +20,30 @@ const TEAPOT_OUTWARD: f32 = 1.0;
 @group(0) @binding(1) var<storage, read> s_lights: array<Light>;
 // The object of this draw (a dynamic offset picks it).
 @group(0) @binding(2) var<uniform> u_object: Object;
-// The patch of this draw: an exact teapot is drawn one patch at a time, a dynamic offset
-// picking its 16 control points (object space, row-major).
-struct Patch {
-    control: array<vec4<f32>, 16>,
-}
-@group(0) @binding(3) var<uniform> u_patch: Patch;
+// The teapot's 32 patches, 16 control points each (object space, row-major).
+@group(0) @binding(3) var<storage, read> s_patches: array<vec4<f32>>;
 
-// Control point (row, column) of the draw's patch (the index is the draw's own).
-fn control_point(patch_index: u32, row: u32, column: u32) -> vec3<f32> {
-    return u_patch.control[row * 4u + column].xyz;
+// The control net of patch `patch_index` (written out: a loop filled it through scratch memory).
+fn load_net(patch_index: u32) -> ControlNet {
+    let first = patch_index * 16u;
+    return ControlNet(
+        s_patches[first + 0u].xyz,
+        s_patches[first + 1u].xyz,
+        s_patches[first + 2u].xyz,
+        s_patches[first + 3u].xyz,
+        s_patches[first + 4u].xyz,
+        s_patches[first + 5u].xyz,
+        s_patches[first + 6u].xyz,
+        s_patches[first + 7u].xyz,
+        s_patches[first + 8u].xyz,
+        s_patches[first + 9u].xyz,
+        s_patches[first + 10u].xyz,
+        s_patches[first + 11u].xyz,
+        s_patches[first + 12u].xyz,
+        s_patches[first + 13u].xyz,
+        s_patches[first + 14u].xyz,
+        s_patches[first + 15u].xyz,
+    );
 }
 
 struct VertexIn {
@@ -103,7 +117,8 @@ fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
 fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
-    let point = to_world_point(exact_patch_point(0u, o, d, in.surface.xy, TEAPOT_OUTWARD));
+    let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
+    let point = to_world_point(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD));
     let c = shade(u_object.material, point.position, point.normal);
     return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 }

@@ -1,11 +1,13 @@
 // The surfaces themselves, the WGSL twin of src/geometry/bezier.rs and src/geometry/ray.rs:
 // bicubic patches with their partials and limit normal, ray/patch Newton steps and ray/sphere,
 // and the exact point a fragment shades. Same names, same order of operations; the compute
-// parity test in tests/gpu.rs holds them to the Rust functions. A module that includes this
-// file defines control_point(patch_index, row, column): the mesh pipeline from the patch of
-// the draw (a uniform: lavapipe gathers a storage array indexed per fragment lane by lane, and
-// exact frames took 3.4x as long as interpolated ones that way), the compute shader from a
-// storage array of every patch.
+// parity test in tests/gpu.rs holds them to the Rust functions. A patch is evaluated from its
+// ControlNet, loaded once per fragment (load_net, defined by the module that includes this
+// file): every Newton step then reads registers, not the storage buffer, which lavapipe reads
+// lane by lane when the index varies per fragment.
+
+// The 16 control points of a patch, row-major: row i goes with v, column j with u.
+alias ControlNet = array<vec3<f32>, 16>;
 
 struct SurfaceDerivatives {
     p: vec3<f32>,
@@ -50,28 +52,69 @@ fn bernstein_derivative(t: f32) -> vec4<f32> {
     return vec4<f32>(-3.0 * s * s, 3.0 * s * (s - 2.0 * t), 3.0 * t * (2.0 * s - t), 3.0 * t * t);
 }
 
-// p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v of patch `patch` at (u, v) (BicubicPatch::evaluate).
-fn evaluate_patch(patch_index: u32, u: f32, v: f32) -> SurfaceDerivatives {
+// w.x c0 + w.y c1 + w.z c2 + w.w c3: one row of the net weighted by Bernstein values.
+fn weighted(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, w: vec4<f32>) -> vec3<f32> {
+    return w.x * c0 + w.y * c1 + w.z * c2 + w.w * c3;
+}
+
+// p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v of the patch at (u, v) (BicubicPatch::evaluate). The rows are
+// written out, not looped over: an array indexed by a loop counter went to scratch memory on
+// lavapipe (exact frames 8 % slower).
+fn evaluate_patch(net: ControlNet, u: f32, v: f32) -> SurfaceDerivatives {
     let bu = bernstein(u);
     let du = bernstein_derivative(u);
     let bv = bernstein(v);
     let dv = bernstein_derivative(v);
-    var rows: array<vec3<f32>, 4>;
-    var out = SurfaceDerivatives(vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
-    for (var i = 0u; i < 4u; i = i + 1u) {
-        let c0 = control_point(patch_index, i, 0u);
-        let c1 = control_point(patch_index, i, 1u);
-        let c2 = control_point(patch_index, i, 2u);
-        let c3 = control_point(patch_index, i, 3u);
-        rows[i] = de_casteljau(c0, c1, c2, c3, u);
-        let along_u = du.x * c0 + du.y * c1 + du.z * c2 + du.w * c3;
-        let across = bu.x * c0 + bu.y * c1 + bu.z * c2 + bu.w * c3;
-        out.du = out.du + bv[i] * along_u;
-        out.dv = out.dv + dv[i] * across;
-        out.duv = out.duv + dv[i] * along_u;
-    }
-    out.p = de_casteljau(rows[0], rows[1], rows[2], rows[3], v);
-    return out;
+    let along_u = mat4x3<f32>(
+        weighted(net[0], net[1], net[2], net[3], du),
+        weighted(net[4], net[5], net[6], net[7], du),
+        weighted(net[8], net[9], net[10], net[11], du),
+        weighted(net[12], net[13], net[14], net[15], du),
+    );
+    let across = mat4x3<f32>(
+        weighted(net[0], net[1], net[2], net[3], bu),
+        weighted(net[4], net[5], net[6], net[7], bu),
+        weighted(net[8], net[9], net[10], net[11], bu),
+        weighted(net[12], net[13], net[14], net[15], bu),
+    );
+    let rows = mat4x3<f32>(
+        de_casteljau(net[0], net[1], net[2], net[3], u),
+        de_casteljau(net[4], net[5], net[6], net[7], u),
+        de_casteljau(net[8], net[9], net[10], net[11], u),
+        de_casteljau(net[12], net[13], net[14], net[15], u),
+    );
+    return SurfaceDerivatives(
+        de_casteljau(rows[0], rows[1], rows[2], rows[3], v),
+        weighted(along_u[0], along_u[1], along_u[2], along_u[3], bv),
+        weighted(across[0], across[1], across[2], across[3], dv),
+        weighted(along_u[0], along_u[1], along_u[2], along_u[3], dv),
+    );
+}
+
+// p, ∂p/∂u, ∂p/∂v at (u, v) from the Bernstein sums alone, for the Newton steps
+// (BicubicPatch::evaluate_partials): the columns of the result.
+fn evaluate_partials(net: ControlNet, u: f32, v: f32) -> mat3x3<f32> {
+    let bu = bernstein(u);
+    let du = bernstein_derivative(u);
+    let bv = bernstein(v);
+    let dv = bernstein_derivative(v);
+    let along_u = mat4x3<f32>(
+        weighted(net[0], net[1], net[2], net[3], du),
+        weighted(net[4], net[5], net[6], net[7], du),
+        weighted(net[8], net[9], net[10], net[11], du),
+        weighted(net[12], net[13], net[14], net[15], du),
+    );
+    let across = mat4x3<f32>(
+        weighted(net[0], net[1], net[2], net[3], bu),
+        weighted(net[4], net[5], net[6], net[7], bu),
+        weighted(net[8], net[9], net[10], net[11], bu),
+        weighted(net[12], net[13], net[14], net[15], bu),
+    );
+    return mat3x3<f32>(
+        weighted(across[0], across[1], across[2], across[3], bv),
+        weighted(along_u[0], along_u[1], along_u[2], along_u[3], bv),
+        weighted(across[0], across[1], across[2], across[3], dv),
+    );
 }
 
 // +1 at the low end of the parameter domain, −1 at the high end (inward_sign).
@@ -94,25 +137,25 @@ fn parametric_normal(d: SurfaceDerivatives, inward: vec2<f32>) -> vec4<f32> {
 }
 
 // The patch's point and unit normal at uv (patch_point); +y where no normal exists.
-fn patch_point(patch_index: u32, uv: vec2<f32>, outward: f32) -> SurfacePoint {
-    let d = evaluate_patch(patch_index, uv.x, uv.y);
+fn patch_point(net: ControlNet, uv: vec2<f32>, outward: f32) -> SurfacePoint {
+    let d = evaluate_patch(net, uv.x, uv.y);
     let n = parametric_normal(d, vec2<f32>(inward_sign(uv.x), inward_sign(uv.y)));
     return SurfacePoint(d.p, select(vec3<f32>(0.0, 1.0, 0.0), outward * n.xyz, n.w != 0.0));
 }
 
 // `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters clamped to
 // the patch (ray_patch): xy the parameters, z the residual, w = 0 when the Jacobian was singular.
-fn ray_patch(patch_index: u32, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32) -> vec4<f32> {
+fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32) -> vec4<f32> {
     var uv = clamp(start, vec2<f32>(0.0), vec2<f32>(1.0));
     var t = 0.0;
     for (var k = 0u; k < steps; k = k + 1u) {
-        let s = evaluate_patch(patch_index, uv.x, uv.y);
-        let f = s.p - (o + t * d);
+        let s = evaluate_partials(net, uv.x, uv.y);
+        let f = s[0] - (o + t * d);
         // The inverse of [∂p/∂u, ∂p/∂v, −d] by cross products, as glam's Mat3::inverse.
         let c = -d;
-        let r0 = cross(s.dv, c);
-        let r1 = cross(c, s.du);
-        let r2 = cross(s.du, s.dv);
+        let r0 = cross(s[2], c);
+        let r1 = cross(c, s[1]);
+        let r2 = cross(s[1], s[2]);
         let det = dot(c, r2);
         if abs(det) < 1.0e-12 {
             return vec4<f32>(uv, 0.0, 0.0);
@@ -121,18 +164,18 @@ fn ray_patch(patch_index: u32, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, ste
         uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
         t = t + step.z;
     }
-    let residual = length(evaluate_patch(patch_index, uv.x, uv.y).p - (o + t * d));
+    let residual = length(evaluate_partials(net, uv.x, uv.y)[0] - (o + t * d));
     return vec4<f32>(uv, residual, 1.0);
 }
 
 // The patch point the view ray through chord point o (direction d, object space) hits, by
 // FRAGMENT_NEWTON_STEPS Newton steps from seed; the point at seed where the solve fails
 // (exact_patch_point).
-fn exact_patch_point(patch_index: u32, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfacePoint {
+fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfacePoint {
     let start = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
-    let solved = ray_patch(patch_index, o, d, start, FRAGMENT_NEWTON_STEPS);
+    let solved = ray_patch(net, o, d, start, FRAGMENT_NEWTON_STEPS);
     let converged = solved.w != 0.0 && solved.z < FRAGMENT_NEWTON_TOLERANCE;
-    return patch_point(patch_index, select(start, solved.xy, converged), outward);
+    return patch_point(net, select(start, solved.xy, converged), outward);
 }
 
 // Both roots t0 ≤ t1 of |o + t d| = 1 in xy, z = 0 when they are not real (ray_unit_sphere).

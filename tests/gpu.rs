@@ -290,10 +290,10 @@ fn borderline(case: &ExactCase) -> bool {
         || solved.is_some_and(|(_, r)| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
 }
 
-/// Largest difference of a unit normal component: the points agree to 1e-5 (measured 5e-7),
-/// the normals to 1e-4 (measured 7e-5), since the cross product of the partials magnifies
+/// Largest difference of a unit normal component: the points agree to 1e-5 (measured 4e-7),
+/// the normals to 2e-5 (measured 1.1e-5), since the cross product of the partials magnifies
 /// their rounding where they are short, near a patch's corners.
-const NORMAL_TOLERANCE: f32 = 1e-4;
+const NORMAL_TOLERANCE: f32 = 2e-5;
 
 #[test]
 fn exact_surface_shader_matches_geometry() {

@@ -49,9 +49,9 @@ pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32
     let mut uv = start.clamp(Vec2::ZERO, Vec2::ONE);
     let mut t = 0.0;
     for _ in 0..steps {
-        let s = patch.evaluate(uv.x, uv.y);
-        let f = s.p - (o + t * d);
-        let jacobian = Mat3::from_cols(s.du, s.dv, -d);
+        let (p, du, dv) = patch.evaluate_partials(uv.x, uv.y);
+        let f = p - (o + t * d);
+        let jacobian = Mat3::from_cols(du, dv, -d);
         if jacobian.determinant().abs() < 1e-12 {
             return None;
         }
@@ -59,7 +59,7 @@ pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32
         uv = (uv + Vec2::new(step.x, step.y)).clamp(Vec2::ZERO, Vec2::ONE);
         t += step.z;
     }
-    let residual = (patch.evaluate(uv.x, uv.y).p - (o + t * d)).length();
+    let residual = (patch.evaluate_partials(uv.x, uv.y).0 - (o + t * d)).length();
     Some((uv, residual))
 }
 

@@ -132,14 +132,8 @@ struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
-    /// Per teapot patch, its patch index and its range of indices (triangles are stored
-    /// patch by patch); empty for other meshes.
-    patches: Vec<(u32, std::ops::Range<u32>)>,
     last_used: u64,
 }
-
-/// Bytes of one patch's control points in the shaders' `Patch` uniform (16 vec4).
-const PATCH_BYTES: u64 = 16 * 16;
 
 /// Frames a mesh stays cached after its last use (zooming back and forth reuses it).
 const MESH_CACHE_FRAMES: u64 = 300;
@@ -259,8 +253,6 @@ pub struct MeshRenderer {
     lights: Storage<GpuLight>,
     objects: ObjectUniforms,
     patches: wgpu::Buffer,
-    /// Bytes between two patches in `patches` (the uniform offset alignment).
-    patch_stride: u64,
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
     /// The mesh, the object index and the pipeline of each draw of the last prepared frame.
@@ -297,7 +289,7 @@ impl MeshRenderer {
                 entry(0, wgpu::BufferBindingType::Uniform, false),
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }, false),
                 entry(2, wgpu::BufferBindingType::Uniform, true),
-                entry(3, wgpu::BufferBindingType::Uniform, true),
+                entry(3, wgpu::BufferBindingType::Storage { read_only: true }, false),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -313,18 +305,10 @@ impl MeshRenderer {
         });
         let lights = Storage::new(device, "lights", 8);
         let objects = ObjectUniforms::new(device, 32);
-        let patch_stride = PATCH_BYTES.max(u64::from(device.limits().min_uniform_buffer_offset_alignment));
-        let mut patch_bytes = vec![0u8; (patch_stride as usize) * crate::geometry::TEAPOT_PATCH_COUNT];
-        for (chunk, patch) in patch_bytes
-            .chunks_exact_mut(patch_stride as usize)
-            .zip(patch_control_points().chunks_exact(16))
-        {
-            chunk[..PATCH_BYTES as usize].copy_from_slice(bytemuck::cast_slice(patch));
-        }
         let patches = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("teapot patches"),
-            contents: &patch_bytes,
-            usage: wgpu::BufferUsages::UNIFORM,
+            contents: bytemuck::cast_slice(&patch_control_points()),
+            usage: wgpu::BufferUsages::STORAGE,
         });
         let bind_group = Self::bind(device, &layout, [&frame, &lights.buffer, &objects.buffer, &patches]);
         Self {
@@ -339,7 +323,6 @@ impl MeshRenderer {
             lights,
             objects,
             patches,
-            patch_stride,
             bind_group,
             meshes: HashMap::new(),
             draws: Vec::new(),
@@ -376,11 +359,7 @@ impl MeshRenderer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: patches,
-                        offset: 0,
-                        size: wgpu::BufferSize::new(PATCH_BYTES),
-                    }),
+                    resource: patches.as_entire_binding(),
                 },
             ],
         })
@@ -495,17 +474,8 @@ impl MeshRenderer {
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 bound = Some(key);
             }
-            let object = self.objects.offset(*index);
-            if specialization.surface == Surface::ExactTeapot {
-                for (patch, range) in &mesh.patches {
-                    let patch_offset = (u64::from(*patch) * self.patch_stride) as u32;
-                    pass.set_bind_group(0, &self.bind_group, &[object, patch_offset]);
-                    pass.draw_indexed(range.clone(), 0, 0..1);
-                }
-            } else {
-                pass.set_bind_group(0, &self.bind_group, &[object, 0]);
-                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-            }
+            pass.set_bind_group(0, &self.bind_group, &[self.objects.offset(*index)]);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
     }
 }
@@ -566,7 +536,7 @@ fn build_pipeline(
             })],
         },
         primitive: wgpu::PrimitiveState {
-            cull_mode: None,
+            cull_mode: Some(wgpu::Face::Back),
             ..wgpu::PrimitiveState::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
@@ -615,25 +585,6 @@ fn upload_mesh(device: &wgpu::Device, scene: &Scene, index: usize, level: u32) -
             usage: wgpu::BufferUsages::INDEX,
         }),
         index_count: mesh.indices.len() as u32,
-        patches: patch_ranges(&mesh),
         last_used: 0,
     }
-}
-
-/// The runs of triangles of one teapot patch each: (patch index, index range); empty for a
-/// mesh without patches.
-fn patch_ranges(mesh: &crate::geometry::Mesh) -> Vec<(u32, std::ops::Range<u32>)> {
-    let mut ranges: Vec<(u32, std::ops::Range<u32>)> = Vec::new();
-    for (k, triangle) in mesh.indices.chunks_exact(3).enumerate() {
-        let Some(surface) = mesh.surface.get(triangle[0] as usize) else {
-            return Vec::new();
-        };
-        let patch = surface.z.round() as u32;
-        let end = 3 * (k as u32 + 1);
-        match ranges.last_mut() {
-            Some((last, range)) if *last == patch => range.end = end,
-            _ => ranges.push((patch, end - 3..end)),
-        }
-    }
-    ranges
 }
