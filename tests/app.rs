@@ -174,8 +174,8 @@ fn clicking_the_view_inspects_the_surface_point() {
     assert_eq!(probe.object, 0, "the sphere");
     let on_sphere = (probe.position - harness.state().scene.objects[0].translate).length();
     assert!(
-        (on_sphere - 1.0).abs() < 0.02,
-        "the point lies on the unit sphere: {on_sphere}"
+        (on_sphere - 1.0).abs() < 1e-4,
+        "the point lies on the exact unit sphere, not on a chord: {on_sphere}"
     );
     harness.get_by_label_contains("The lighting model at the clicked point");
 }

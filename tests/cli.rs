@@ -286,3 +286,60 @@ fn shipped_scenes_load_and_render() {
     }
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn eval_at_a_pixel_reports_the_exact_surface_point() {
+    let out = binary()
+        .args([
+            "eval",
+            "--scene",
+            "scenes/sphere.toml",
+            "--pixel",
+            "250,130",
+            "--size",
+            "480x360",
+            "--json",
+        ])
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let vector = |key: &str| {
+        value[key]
+            .as_array()
+            .expect("a vector")
+            .iter()
+            .map(number)
+            .collect::<Vec<f64>>()
+    };
+    let (p, n) = (vector("position"), vector("normal"));
+    let radius = p.iter().map(|c| c * c).sum::<f64>().sqrt();
+    assert!(
+        (radius - 1.0).abs() < 1e-5,
+        "on the exact sphere, not a chord: |p| = {radius}"
+    );
+    let length = n.iter().map(|c| c * c).sum::<f64>().sqrt();
+    for k in 0..3 {
+        assert!(
+            (n[k] / length - p[k]).abs() < 1e-4,
+            "n = p on the unit sphere: {n:?} {p:?}"
+        );
+    }
+    assert!(p[2] > 0.5 && p[1] > 0.0, "the upper front of the sphere: {p:?}");
+    assert_eq!(value["object"], 0);
+
+    let miss = binary()
+        .args([
+            "eval",
+            "--scene",
+            "scenes/sphere.toml",
+            "--pixel",
+            "2,2",
+            "--size",
+            "480x360",
+        ])
+        .output()
+        .expect("binary runs");
+    assert!(!miss.status.success());
+    assert!(String::from_utf8_lossy(&miss.stderr).contains("no surface there"));
+}

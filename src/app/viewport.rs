@@ -192,23 +192,26 @@ impl Viewport {
         }
     }
 
-    /// "12.3 ms · 31 updates/s · draft at 50 % · 1,224 triangles · adapter".
+    /// While changing: "31 updates/s · draft at 50 % · 12.3 ms · 224 triangles · adapter"; when
+    /// still: "full frame, MSAA · 93.0 ms · ...". The rate is shown only while pictures keep
+    /// coming (every picture repaints the label), so it is never stale.
     fn label(&self) -> String {
         if let Some(e) = &self.error {
             return format!("the last frame could not be read back: {e}");
         }
         let quality = match self.shown.as_ref().map(|s| s.quality) {
-            Some(Quality::Draft) => format!("draft at {:.0} %", 100.0 * self.draft_scale),
-            Some(Quality::Full) if self.msaa => "full, MSAA".to_owned(),
-            Some(Quality::Full) => "full".to_owned(),
+            Some(Quality::Draft) => format!(
+                "{} updates/s · draft at {:.0} %",
+                self.updates.len(),
+                100.0 * self.draft_scale
+            ),
+            Some(Quality::Full) if self.msaa => "full frame, MSAA".to_owned(),
+            Some(Quality::Full) => "full frame".to_owned(),
             None => "drawing…".to_owned(),
         };
         format!(
-            "{:.1} ms · {} updates/s · {quality} · {} triangles · {}",
-            self.frame_ms,
-            self.updates.len(),
-            self.triangles,
-            self.context.adapter.name
+            "{quality} · {:.1} ms · {} triangles · {}",
+            self.frame_ms, self.triangles, self.context.adapter.name
         )
     }
 

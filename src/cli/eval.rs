@@ -16,14 +16,21 @@ pub struct EvalArgs {
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// Surface point, X,Y,Z in world space.
-    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-    pub position: Vec3,
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, required_unless_present = "pixel")]
+    pub position: Option<Vec3>,
     /// Surface normal, X,Y,Z (need not be unit length).
-    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-    pub normal: Vec3,
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, required_unless_present = "pixel")]
+    pub normal: Option<Vec3>,
     /// Index of the object whose material is used.
     #[arg(long, default_value_t = 0)]
     pub object: usize,
+    /// Instead of --position and --normal: the surface under pixel X,Y (row 0 at the top) of a
+    /// render at --size, with the point, normal and object the renderers shade there.
+    #[arg(long, value_parser = parse_pixel, conflicts_with_all = ["position", "normal", "object"])]
+    pub pixel: Option<(f32, f32)>,
+    /// Image size for --pixel, WxH.
+    #[arg(long, value_parser = super::parse_size, default_value = "800x600", requires = "pixel")]
+    pub size: (u32, u32),
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -68,8 +75,16 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
             ConventionArg::Opengl => Convention::OpenGl,
         };
     }
+    let (index, position, normal) = match args.pixel {
+        Some((x, y)) => picked(&scene, args.size, x, y)?,
+        None => (
+            args.object,
+            args.position.expect("clap requires --position without --pixel"),
+            args.normal.expect("clap requires --normal without --pixel"),
+        ),
+    };
     let count = scene.objects.len();
-    let object = scene.objects.get(args.object).ok_or_else(|| {
+    let object = scene.objects.get(index).ok_or_else(|| {
         anyhow::anyhow!(
             "--object {} does not exist: the scene has {count} objects (indices 0 to {})",
             args.object,
@@ -78,17 +93,44 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
     })?;
     let material = object.material();
     let lights = scene.lights();
-    let breakdown = evaluate(&scene.lighting(&lights), &material, args.position, args.normal);
+    let breakdown = evaluate(&scene.lighting(&lights), &material, position, normal);
     Ok(if args.json {
-        to_json(&breakdown).to_string()
+        let mut value = to_json(&breakdown);
+        value["object"] = json!(index);
+        value["position"] = array(position);
+        value["normal"] = array(normal);
+        value.to_string()
     } else {
         let probe = Probe {
-            position: args.position,
-            normal: args.normal,
-            object: args.object,
+            position,
+            normal,
+            object: index,
         };
         to_text(&scene, &lights, &material, &probe, &breakdown)
     })
+}
+
+/// Parses `X,Y` into a pixel position (for clap).
+fn parse_pixel(text: &str) -> Result<(f32, f32), String> {
+    let (x, y) = text
+        .split_once(',')
+        .ok_or_else(|| format!("expected a pixel X,Y such as 400,300, got \"{text}\""))?;
+    let number = |s: &str| match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!("\"{s}\" is not a pixel coordinate (a number ≥ 0)")),
+    };
+    Ok((number(x)?, number(y)?))
+}
+
+/// The object, point and normal the renderers shade under pixel (x, y) of a `size` render
+/// (the pixel's centre).
+fn picked(scene: &crate::scene::Scene, (w, h): (u32, u32), x: f32, y: f32) -> anyhow::Result<(usize, Vec3, Vec3)> {
+    if x >= w as f32 || y >= h as f32 {
+        anyhow::bail!("--pixel {x},{y} lies outside the {w}x{h} image");
+    }
+    let view = crate::render::View::new(scene, w, h);
+    crate::render::pick(scene, &view, x.floor() + 0.5, y.floor() + 0.5)
+        .ok_or_else(|| anyhow::anyhow!("--pixel {x},{y}: no surface there (background) in the {w}x{h} image"))
 }
 
 /// An f32 as JSON with its own shortest digits (0.04945, not 0.04945000261068344).

@@ -246,3 +246,71 @@ fn rotation_turns_normals_with_the_object() {
         "rotating +z by 90° about y gives +x, got {n}"
     );
 }
+
+#[test]
+fn sphere_hull_encloses_the_sphere() {
+    for bands in [4, 8, 24] {
+        let hull = sphere_hull(bands);
+        for [a, b, c] in hull.triangles() {
+            let n = face_normal(a, b, c).expect("hull triangles are not degenerate");
+            assert!(
+                n.dot(a) >= 1.0,
+                "{bands} bands: a face plane at {} from the centre",
+                n.dot(a)
+            );
+        }
+    }
+}
+
+#[test]
+fn exact_sphere_point_is_where_the_ray_enters() {
+    // From a chord point inside the sphere and from a hull point outside it, along one ray.
+    let d = Vec3::new(0.3, -0.2, -1.0);
+    for o in [Vec3::new(0.1, 0.2, 0.9), Vec3::new(0.1, 0.2, 0.9) - 0.5 * d] {
+        let hit = exact_sphere_point(o, d).expect("the ray meets the sphere");
+        assert!(
+            (hit.position.length() - 1.0).abs() < 1e-6,
+            "on the sphere: {}",
+            hit.position
+        );
+        assert!(hit.normal.dot(d) < 0.0, "the entry faces the ray");
+        let along = (hit.position - o).cross(d).length();
+        assert!(along < 1e-5, "on the ray: {along}");
+    }
+    assert_eq!(exact_sphere_point(Vec3::new(2.0, 0.0, 0.0), Vec3::Z), None, "a miss");
+}
+
+#[test]
+fn exact_patch_point_finds_the_hit_from_a_chord_seed() {
+    let patches = teapot_patches();
+    let mesh = teapot(6);
+    let mut converged = 0;
+    for (k, t) in mesh.indices.chunks_exact(3).enumerate().step_by(7) {
+        // The centroid of a triangle: a chord point, its interpolated (u, v) the seed.
+        let corners = [0, 1, 2].map(|j| t[j] as usize);
+        let chord = corners.iter().map(|&i| mesh.positions[i]).sum::<Vec3>() / 3.0;
+        let seed = corners.iter().map(|&i| mesh.surface[i]).sum::<Vec3>() / 3.0;
+        let patch = &patches[seed.z.round() as usize];
+        let normal = patch_point(patch, glam::Vec2::new(seed.x, seed.y), TEAPOT_OUTWARD).normal;
+        // A view ray 30° off the normal, through the chord point.
+        let tangent = normal.any_orthonormal_vector();
+        let d = -(normal + 0.577 * tangent);
+        let point = exact_patch_point(patch, chord, d, glam::Vec2::new(seed.x, seed.y), TEAPOT_OUTWARD);
+        assert!(
+            point.position.is_finite() && (point.normal.length() - 1.0).abs() < 1e-4,
+            "{k}: {point:?}"
+        );
+        let off_ray = (point.position - chord).cross(d.normalize()).length();
+        if off_ray < FRAGMENT_NEWTON_TOLERANCE {
+            converged += 1;
+        } else {
+            let at_seed = patch.evaluate(seed.x.clamp(0.0, 1.0), seed.y.clamp(0.0, 1.0)).p;
+            assert!(
+                (point.position - at_seed).length() < 1e-5,
+                "{k}: a failed solve keeps the seed"
+            );
+        }
+    }
+    let tried = mesh.triangle_count().div_ceil(7);
+    assert!(converged * 10 >= tried * 9, "{converged} of {tried} solves converged");
+}
