@@ -16,6 +16,10 @@ use crate::shading::Model;
 /// Fixed levels tried, coarse to fine; the sweep stops early once the picture stops changing.
 pub const LEVELS: [u32; 11] = [4, 6, 8, 12, 16, 24, 32, 48, 64, 96, 128];
 
+/// The sweep of fixed levels stops after the first level past this many triangles: far beyond
+/// an interactive frame on these machines (the plate reaches it at level 32, 1.6 million).
+pub const MAX_SWEPT_TRIANGLES: usize = 1_000_000;
+
 /// One way of shading the scene.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Method {
@@ -180,7 +184,7 @@ fn measure_one(
 }
 
 /// Measures every method of `scene`: the fixed levels from coarse to the finest that still
-/// changes the picture, and the auto choice. `progress` gets the share done, in [0, 1].
+/// changes the picture (or the first past [`MAX_SWEPT_TRIANGLES`]), and the auto choice. `progress` gets the share done, in [0, 1].
 pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnMut(f32)) -> Vec<Point> {
     let methods = methods(scene);
     let (w, h) = setup.size;
@@ -196,8 +200,9 @@ pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnM
         let mut previous: Option<Vec<[u8; 4]>> = None;
         for &level in &LEVELS {
             let (point, pixels) = measure_one(&mut setup, scene, *method, Some(level), truth);
+            let past_budget = point.triangles > MAX_SWEPT_TRIANGLES;
             points.push(point);
-            if previous.as_ref() == Some(&pixels) {
+            if past_budget || previous.as_ref() == Some(&pixels) {
                 break;
             }
             previous = Some(pixels);

@@ -40,8 +40,10 @@ struct Shown {
 
 /// The viewport's GPU state.
 pub struct Viewport {
-    /// On eframe's device, for screenshots and the comparison window's cells.
+    /// On eframe's device, for screenshots and the comparison window's cells (4x MSAA).
     offscreen: Offscreen,
+    /// Without multisampling, for screenshots while MSAA is off (made on first use).
+    single_sample: Option<Offscreen>,
     context: GpuContext,
     draft: Drawer,
     full: Drawer,
@@ -89,6 +91,7 @@ impl Viewport {
         let own_device = || GpuContext::new().unwrap_or_else(|_| context.clone());
         Self {
             offscreen: Offscreen::with_samples(context.clone(), 4),
+            single_sample: None,
             draft: Drawer::spawn("viewport draft", own_device(), repaint.clone()),
             full: Drawer::spawn("viewport full", own_device(), repaint.clone()),
             context,
@@ -139,10 +142,18 @@ impl Viewport {
         self.context.clone()
     }
 
-    /// Renders `scene` offscreen at the viewport's last size and reads it back.
+    /// Renders `scene` offscreen at the viewport's last size and reads it back, with MSAA when
+    /// the viewport's full frame has it.
     pub fn capture(&mut self, scene: &Scene) -> anyhow::Result<image::RgbaImage> {
         let [w, h] = self.last_seen.as_ref().map_or([800, 600], |d| d.1);
-        Ok(self.offscreen.render(scene, w, h)?)
+        let offscreen = if self.msaa {
+            &mut self.offscreen
+        } else {
+            let context = &self.context;
+            self.single_sample
+                .get_or_insert_with(|| Offscreen::with_samples(context.clone(), 1))
+        };
+        Ok(offscreen.render(scene, w, h)?)
     }
 
     /// Shows the viewport; edits `scene.camera` when the user orbits or zooms.
