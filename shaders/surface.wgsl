@@ -138,13 +138,18 @@ fn parametric_normal(d: SurfaceDerivatives, inward: vec2<f32>) -> vec4<f32> {
 
 // The patch's point and unit normal at uv (patch_point); +y where no normal exists.
 fn patch_point(net: ControlNet, uv: vec2<f32>, outward: f32) -> SurfacePoint {
-    let d = evaluate_patch(net, uv.x, uv.y);
+    return point_from(evaluate_patch(net, uv.x, uv.y), uv, outward);
+}
+
+// The point and unit normal from the derivatives d at uv (point_from).
+fn point_from(d: SurfaceDerivatives, uv: vec2<f32>, outward: f32) -> SurfacePoint {
     let n = parametric_normal(d, vec2<f32>(inward_sign(uv.x), inward_sign(uv.y)));
     return SurfacePoint(d.p, select(vec3<f32>(0.0, 1.0, 0.0), outward * n.xyz, n.w != 0.0));
 }
 
 // `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters clamped to
-// the patch (ray_patch): xy the parameters, z the residual, w = 0 when the Jacobian was singular.
+// the patch (ray_patch): xy the parameters and z = t of the last iterate, w = 0 when the
+// Jacobian was singular.
 fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32) -> vec4<f32> {
     var uv = clamp(start, vec2<f32>(0.0), vec2<f32>(1.0));
     var t = 0.0;
@@ -158,24 +163,26 @@ fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, step
         let r2 = cross(s[1], s[2]);
         let det = dot(c, r2);
         if abs(det) < 1.0e-12 {
-            return vec4<f32>(uv, 0.0, 0.0);
+            return vec4<f32>(uv, t, 0.0);
         }
         let step = vec3<f32>(dot(r0, -f), dot(r1, -f), dot(r2, -f)) * (1.0 / det);
         uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
         t = t + step.z;
     }
-    let residual = length(evaluate_partials(net, uv.x, uv.y)[0] - (o + t * d));
-    return vec4<f32>(uv, residual, 1.0);
+    return vec4<f32>(uv, t, 1.0);
 }
 
 // The patch point the view ray through chord point o (direction d, object space) hits, by
 // FRAGMENT_NEWTON_STEPS Newton steps from seed; the point at seed where the solve fails
-// (exact_patch_point).
+// (exact_patch_point). The last iterate is evaluated once, for the residual and the point.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfacePoint {
     let start = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
     let solved = ray_patch(net, o, d, start, FRAGMENT_NEWTON_STEPS);
-    let converged = solved.w != 0.0 && solved.z < FRAGMENT_NEWTON_TOLERANCE;
-    return patch_point(net, select(start, solved.xy, converged), outward);
+    let at = evaluate_patch(net, solved.x, solved.y);
+    if solved.w != 0.0 && length(at.p - (o + solved.z * d)) < FRAGMENT_NEWTON_TOLERANCE {
+        return point_from(at, solved.xy, outward);
+    }
+    return patch_point(net, start, outward);
 }
 
 // Both roots t0 ≤ t1 of |o + t d| = 1 in xy, z = 0 when they are not real (ray_unit_sphere).

@@ -285,9 +285,9 @@ fn borderline(case: &ExactCase) -> bool {
     let seed = seed.clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
     let normal = exact_patch_point(patch, o, d, seed, TEAPOT_OUTWARD).normal;
     let grazing = normal.dot(d.normalize_or_zero()).abs() < 0.2;
-    let solved = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS);
-    grazing
-        || solved.is_some_and(|(_, r)| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
+    let residual = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS)
+        .map(|(uv, t)| (patch.evaluate(uv.x, uv.y).p - (o + t * d)).length());
+    grazing || residual.is_some_and(|r| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
 }
 
 /// Largest difference of a unit normal component: the points agree to 1e-5 (measured 4e-7),

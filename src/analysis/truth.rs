@@ -69,7 +69,8 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
 /// the ray), 12 steps; the (u, v) of the hit if it converges to 1e-5 inside the patch.
 fn intersect_patch(patch: &crate::geometry::BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<Vec2> {
     let t = (patch.evaluate(start.x, start.y).p - o).dot(d) / d.length_squared();
-    ray_patch(patch, o + t * d, d, start, 12)
-        .filter(|&(_, residual)| residual < 1e-5)
+    let o = o + t * d;
+    ray_patch(patch, o, d, start, 12)
+        .filter(|&(uv, t)| (patch.evaluate(uv.x, uv.y).p - (o + t * d)).length() < 1e-5)
         .map(|(uv, _)| uv)
 }

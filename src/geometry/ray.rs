@@ -6,7 +6,7 @@
 use glam::{Mat3, Vec2, Vec3};
 
 use super::bezier::inward_sign;
-use super::{BicubicPatch, parametric_normal};
+use super::{BicubicPatch, SurfaceDerivatives, parametric_normal};
 
 /// Möller–Trumbore: distance along the ray and barycentrics (u, v) of the hit, if any.
 #[must_use]
@@ -40,10 +40,10 @@ pub fn ray_unit_sphere(o: Vec3, d: Vec3) -> Option<(f32, f32)> {
 }
 
 /// Newton's method on p(u, v) − (o + t d) = 0 from (`start`, t = 0): `steps` steps, the
-/// parameters clamped to the patch. Returns (u, v) and the residual |p(u, v) − (o + t d)| at
-/// the last iterate, or `None` when the Jacobian [∂p/∂u, ∂p/∂v, −d] is singular. Always the
-/// same number of steps, so the residual only judges the result (no threshold decides how far
-/// rounding may carry it).
+/// parameters clamped to the patch. Returns (u, v) and t of the last iterate, or `None` when
+/// the Jacobian [∂p/∂u, ∂p/∂v, −d] is singular. Always the same number of steps, so only the
+/// caller's residual judges the result (no threshold decides how far rounding may carry it),
+/// and the caller evaluates the last iterate once, for the residual and the point together.
 #[must_use]
 pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32) -> Option<(Vec2, f32)> {
     let mut uv = start.clamp(Vec2::ZERO, Vec2::ONE);
@@ -59,8 +59,7 @@ pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32
         uv = (uv + Vec2::new(step.x, step.y)).clamp(Vec2::ZERO, Vec2::ONE);
         t += step.z;
     }
-    let residual = (patch.evaluate_partials(uv.x, uv.y).0 - (o + t * d)).length();
-    Some((uv, residual))
+    Some((uv, t))
 }
 
 /// A surface point and its unit normal, in the shape's own space.
@@ -100,19 +99,26 @@ pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 #[must_use]
 pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> SurfacePoint {
     let seed = seed.clamp(Vec2::ZERO, Vec2::ONE);
-    let solved = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS)
-        .filter(|&(_, residual)| residual < FRAGMENT_NEWTON_TOLERANCE)
-        .map_or(seed, |(uv, _)| uv);
-    patch_point(patch, solved, outward)
+    if let Some((uv, t)) = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS) {
+        let at = patch.evaluate(uv.x, uv.y);
+        if (at.p - (o + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE {
+            return point_from(&at, uv, outward);
+        }
+    }
+    patch_point(patch, seed, outward)
 }
 
 /// The patch's point and unit normal at `uv` (limit normal at collapsed edges).
 #[must_use]
 pub fn patch_point(patch: &BicubicPatch, uv: Vec2, outward: f32) -> SurfacePoint {
-    let d = patch.evaluate(uv.x, uv.y);
+    point_from(&patch.evaluate(uv.x, uv.y), uv, outward)
+}
+
+/// The point and unit normal from the derivatives `d` at `uv`.
+fn point_from(d: &SurfaceDerivatives, uv: Vec2, outward: f32) -> SurfacePoint {
     let inward = Vec2::new(inward_sign(uv.x), inward_sign(uv.y));
     SurfacePoint {
         position: d.p,
-        normal: parametric_normal(&d, inward).map_or(Vec3::Y, |n| outward * n),
+        normal: parametric_normal(d, inward).map_or(Vec3::Y, |n| outward * n),
     }
 }
