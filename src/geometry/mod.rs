@@ -17,7 +17,7 @@ pub use ray::{
     ray_patch, ray_triangle, ray_unit_sphere,
 };
 pub use sphere::{sphere, sphere_derivatives, sphere_hull};
-pub use teapot::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, teapot, teapot_patches};
+pub use teapot::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, teapot, teapot_chord_sag, teapot_patches};
 pub use transform::Transform;
 
 use glam::Vec3;

@@ -79,3 +79,25 @@ pub fn teapot(level: u32) -> Mesh {
     }
     mesh
 }
+
+/// The largest distance, over the triangles of the `level` tessellation, between a point of a
+/// triangle (its centroid and edge midpoints) and the patch point at the same (u, v): the chord
+/// sag, in the teapot's own units. It falls as 1/level² (measured in the tests).
+#[must_use]
+pub fn teapot_chord_sag(level: u32) -> f32 {
+    let mesh = teapot(level);
+    let patches = teapot_patches();
+    let weights = [[1.0, 1.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0]];
+    let mut sag = 0.0f32;
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+        for w in weights {
+            let total = w[0] + w[1] + w[2];
+            let blend = |v: &[Vec3]| (w[0] * v[a] + w[1] * v[b] + w[2] * v[c]) / total;
+            let (chord, surface) = (blend(&mesh.positions), blend(&mesh.surface));
+            let patch = &patches[surface.z.round() as usize];
+            sag = sag.max((patch.evaluate(surface.x, surface.y).p - chord).length());
+        }
+    }
+    sag
+}

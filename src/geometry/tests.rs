@@ -314,3 +314,16 @@ fn exact_patch_point_finds_the_hit_from_a_chord_seed() {
     let tried = mesh.triangle_count().div_ceil(7);
     assert!(converged * 10 >= tried * 9, "{converged} of {tried} solves converged");
 }
+
+#[test]
+fn teapot_chord_sag_falls_as_the_square_of_the_level() {
+    let sags: Vec<f32> = [4, 8, 16, 32].iter().map(|&l| teapot_chord_sag(l)).collect();
+    eprintln!("chord sag at levels 4, 8, 16, 32: {sags:?}");
+    for pair in sags.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!(
+            (3.0..5.0).contains(&ratio),
+            "doubling the level divides the sag by {ratio}, not about 4"
+        );
+    }
+}

@@ -10,7 +10,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
     Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, exact_sphere_point, ray_triangle, sphere, sphere_hull,
-    teapot, teapot_patches,
+    teapot, teapot_chord_sag, teapot_patches,
 };
 use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, ShadingFrequency, Shape, Tessellation};
 use crate::shading::Material;
@@ -23,8 +23,9 @@ fn shape_radius(shape: Shape) -> f32 {
     }
 }
 
-/// Radius of curvature that sets the tessellation: the sphere's radius; for the teapot, its
-/// body (half its depth, 0.61 in the fitted units), whose patches each turn a quarter circle.
+/// Radius of curvature that sets the tessellation: the sphere's radius; for the teapot's
+/// shading rules, its body (half its depth, 0.61 in the fitted units), whose patches each turn
+/// a quarter circle (its outline follows the measured chord sag instead).
 fn curvature_radius(shape: Shape) -> f32 {
     match shape {
         Shape::Sphere => 1.0,
@@ -150,7 +151,8 @@ impl View {
 ///
 /// - Geometry: an arc of radius r pixels cut into chords of angle Δ deviates by
 ///   r(1 − cos(Δ/2)); requiring ≤ 0.5 px gives Δ_geo = 2 acos(1 − 0.5/r), with r the sphere's
-///   radius or the teapot body's (0.61 units) on screen.
+///   radius on screen. For the teapot the chord sag is measured on the mesh itself (the largest
+///   over all triangles, at level 8, falling as 1/level²): see [`teapot_outline_level`].
 /// - Shading, measured as the RMS error over the object's pixels (what `chart` reports), kept
 ///   at 0.7 of an 8-bit step. With the lobe S(φ) = cos^e φ ≈ exp(−eφ²/2) of exponent e (α for
 ///   Phong, β for Blinn), strength k = max k_s I_s, and m = 2 for Phong (v·r turns twice as fast
@@ -167,8 +169,9 @@ impl View {
 /// - Exact normals per fragment (`normals = "exact"`) shade the surface itself, so only the
 ///   geometric rule applies: the triangles carry the outline and the depth, not the shading.
 ///
-/// sphere bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); teapot level = max(⌈π/Δ_geo⌉/2,
-/// min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); at least 8 (4 for the teapot's geometry), at most the largest level.
+/// sphere bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); teapot level = max(outline
+/// level, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)) with r the body's radius (0.61 units) on screen; at
+/// least 8 (4 for the teapot's outline), at most the largest level.
 #[must_use]
 pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
     let object = &scene.objects[index];
@@ -185,11 +188,29 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
             }
             match object.shape {
                 Shape::Sphere => geometric.max(shading),
-                Shape::Teapot => ((geometric + 1) / 2).max(shading),
+                Shape::Teapot => {
+                    let pixels_per_unit = view.projected_radius(object.translate, object.transform().max_scale());
+                    teapot_outline_level(pixels_per_unit).max(shading)
+                }
             }
         }
     };
     level.clamp(MIN_TESSELLATION, MAX_TESSELLATION) as u32
+}
+
+/// Level at which the teapot's chord sag was measured for [`teapot_outline_level`].
+const SAG_REFERENCE_LEVEL: u32 = 8;
+
+/// The coarsest teapot level whose largest chord sag stays within half a pixel at
+/// `pixels_per_unit` (pixels per unit of the teapot's own space), from the sag measured once at
+/// [`SAG_REFERENCE_LEVEL`] and its 1/level² fall. Measured on the mesh, it covers the handle's
+/// and spout's tight bends, which a model of the body alone misses (that model asked for level 5
+/// on the plate at 1280x720, and the handles showed their chords).
+fn teapot_outline_level(pixels_per_unit: f32) -> i64 {
+    static SAG: std::sync::OnceLock<f32> = std::sync::OnceLock::new();
+    let sag = *SAG.get_or_init(|| teapot_chord_sag(SAG_REFERENCE_LEVEL));
+    let level = SAG_REFERENCE_LEVEL as f32 * (sag * pixels_per_unit / 0.5).sqrt();
+    (level.ceil() as i64).max(4)
 }
 
 /// Fitted constant of the per-vertex rule (RMS 0.7 step).
