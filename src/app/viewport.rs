@@ -38,6 +38,27 @@ struct Shown {
     uploaded: (Option<GpuFrame>, Vec<GpuObject>),
 }
 
+/// What decides whether a finished picture goes on show: what it shows and when it was asked.
+struct Picture<'a> {
+    scene: &'a Arc<Scene>,
+    size: [u32; 2],
+    quality: Quality,
+    sequence: u64,
+}
+
+impl Picture<'_> {
+    /// Whether this picture should replace `on_show`: of one scene and size, only the full
+    /// picture replaces the draft (a draft asked for after the full frame, at a new draft scale,
+    /// must not hide it, whichever comes first); otherwise the one asked for later wins.
+    fn replaces(&self, on_show: &Picture<'_>) -> bool {
+        if Arc::ptr_eq(self.scene, on_show.scene) && self.size == on_show.size {
+            self.quality == Quality::Full && on_show.quality == Quality::Draft
+        } else {
+            self.sequence > on_show.sequence
+        }
+    }
+}
+
 /// The viewport's GPU state.
 pub struct Viewport {
     /// On eframe's device, for screenshots and the comparison window's cells (4x MSAA).
@@ -296,15 +317,21 @@ impl Viewport {
             let scale = self.draft_scale * (DRAFT_BUDGET_MS / drawn.ms.max(1e-3)).sqrt() as f32;
             self.draft_scale = ((scale / DRAFT_SCALE_STEP).floor() * DRAFT_SCALE_STEP).clamp(MIN_DRAFT_SCALE, 1.0);
         }
-        let replaces = match &self.shown {
-            None => true,
-            // Of one scene and size, only the full picture replaces the draft: a draft asked for
-            // after the full frame (a new draft scale) must not hide it, whichever comes first.
-            Some(s) if Arc::ptr_eq(&s.scene, &drawn.request.scene) && s.size == drawn.request.viewport => {
-                quality == Quality::Full && s.quality == Quality::Draft
-            }
-            Some(s) => drawn.request.sequence > s.sequence,
-        };
+        let replaces = self.shown.as_ref().is_none_or(|s| {
+            let on_show = Picture {
+                scene: &s.scene,
+                size: s.size,
+                quality: s.quality,
+                sequence: s.sequence,
+            };
+            let incoming = Picture {
+                scene: &drawn.request.scene,
+                size: drawn.request.viewport,
+                quality,
+                sequence: drawn.request.sequence,
+            };
+            incoming.replaces(&on_show)
+        });
         if !replaces {
             return;
         }
@@ -368,5 +395,43 @@ pub fn zoom(camera: &mut Camera, factor: f32) {
             }
         }
         Projection::Orthographic => camera.ortho_height = (camera.ortho_height * factor).clamp(1e-2, 1e4),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn picture(scene: &Arc<Scene>, quality: Quality, sequence: u64) -> Picture<'_> {
+        Picture {
+            scene,
+            size: [640, 480],
+            quality,
+            sequence,
+        }
+    }
+
+    #[test]
+    fn a_later_draft_never_hides_the_full_frame_of_the_same_scene() {
+        let scene = Arc::new(Scene::default());
+        let full = picture(&scene, Quality::Full, 7);
+        let late_draft = picture(&scene, Quality::Draft, 8);
+        assert!(!late_draft.replaces(&full), "a draft asked for after the full frame");
+        assert!(full.replaces(&late_draft), "the full frame arriving after that draft");
+        let early_draft = picture(&scene, Quality::Draft, 6);
+        assert!(full.replaces(&early_draft));
+        assert!(!early_draft.replaces(&full));
+    }
+
+    #[test]
+    fn a_picture_of_a_newer_scene_replaces_an_older_one_of_any_quality() {
+        let (old, new) = (Arc::new(Scene::default()), Arc::new(Scene::default()));
+        let old_full = picture(&old, Quality::Full, 7);
+        let new_draft = picture(&new, Quality::Draft, 9);
+        assert!(new_draft.replaces(&old_full), "the edit shows at once, as a draft");
+        assert!(
+            !old_full.replaces(&new_draft),
+            "a stale full frame arriving late is dropped"
+        );
     }
 }
