@@ -485,3 +485,45 @@ fn renderer_uploads_what_the_scene_says() {
     assert_eq!(frame.expect("uploaded").flags[..3], [0, 0, 2]);
     assert_eq!(lights.len(), 2);
 }
+
+/// A change made to a scene, for tables of variants.
+type SceneEdit = fn(&mut Scene);
+
+#[test]
+fn term_switches_match_on_gpu_and_cpu() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let (w, h) = (160, 120);
+    let mut base = with_conventions(
+        one_object_scene(Shape::Teapot, Model::Blinn, ShadingFrequency::Fragment),
+        false,
+    );
+    base.global_ambient = Vec3::splat(0.2);
+    base.objects[0].material.emission = Some(Vec3::new(0.1, 0.0, 0.05));
+    let all_on = cpu_render(&base, w, h, SphereMode::Tessellated);
+    let variants: [(&str, SceneEdit); 5] = [
+        ("specular off", |s| s.terms.specular = false),
+        ("diffuse alone", |s| {
+            s.terms = scene::Terms {
+                ambient: false,
+                diffuse: true,
+                specular: false,
+                emission: false,
+            }
+        }),
+        ("ambient off", |s| s.terms.ambient = false),
+        ("emission off", |s| s.terms.emission = false),
+        ("the light's specular off", |s| {
+            s.lights[0].terms = Some(scene::LightTermSwitches {
+                specular: false,
+                ..scene::LightTermSwitches::default()
+            })
+        }),
+    ];
+    for (what, switch) in variants {
+        let mut scene = base.clone();
+        switch(&mut scene);
+        let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+        assert_ne!(cpu.pixels, all_on.pixels, "{what}: the picture changes");
+        compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), what);
+    }
+}

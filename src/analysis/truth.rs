@@ -40,7 +40,7 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
         let world_from_object = transform.world_from_object();
         let object_from_world = world_from_object.inverse();
         let normal_matrix = transform.normal_matrix();
-        let material = object.material();
+        let material = scene.material(index);
         let seeds = rasterize_attribute(&view, &object_mesh.transformed(&transform), &object_mesh.surface);
         for y in 0..height {
             for x in 0..width {

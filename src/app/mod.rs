@@ -193,10 +193,10 @@ impl ExplorerApp {
             .as_ref()
             .is_none_or(|(p, scene, _)| *p != probe || !Arc::ptr_eq(scene, &self.drawn));
         if stale {
-            let Some(object) = self.drawn.objects.get(probe.object) else {
+            if probe.object >= self.drawn.objects.len() {
                 return;
-            };
-            let material = object.material();
+            }
+            let material = self.drawn.material(probe.object);
             let lights = self.drawn.lights();
             let breakdown =
                 crate::shading::evaluate(&self.drawn.lighting(&lights), &material, probe.position, probe.normal);

@@ -5,8 +5,8 @@ use glam::Vec3;
 use super::{ExplorerApp, LAYOUTS};
 use crate::geometry::NormalMethod;
 use crate::scene::{
-    self, LightSpec, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION, MaterialSpec, ObjectSpec, Scene,
-    ShadingFrequency, Shape, Tessellation, ViewerMode,
+    self, LightSpec, LightTermSwitches, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION, MaterialSpec,
+    ObjectSpec, Scene, ShadingFrequency, Shape, Terms, Tessellation, ViewerMode,
 };
 use crate::shading::{Convention, Model, attenuation};
 
@@ -156,6 +156,45 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
     });
     intensity_ui(ui, "A (global ambient)", &mut scene.global_ambient);
     rgb_ui(ui, "background", &mut scene.background);
+    terms_ui(ui, &mut scene.terms);
+}
+
+/// The scene's term switches (the slide "Adding up the Components"), each with "alone".
+fn terms_ui(ui: &mut egui::Ui, terms: &mut Terms) {
+    ui.horizontal(|ui| {
+        ui.label("Terms");
+        ui.checkbox(&mut terms.ambient, "ambient")
+            .on_hover_text("k_a A and every light's k_a I_a");
+        ui.checkbox(&mut terms.diffuse, "diffuse")
+            .on_hover_text("every light's k_d I_d max(l·n, 0)");
+        ui.checkbox(&mut terms.specular, "specular")
+            .on_hover_text("every light's k_s I_s S");
+        ui.checkbox(&mut terms.emission, "emission")
+            .on_hover_text("every material's emission e");
+    });
+    ui.horizontal(|ui| {
+        ui.label("alone:");
+        let alone = |ambient, diffuse, specular, emission| Terms {
+            ambient,
+            diffuse,
+            specular,
+            emission,
+        };
+        for (label, only) in [
+            ("ambient", alone(true, false, false, false)),
+            ("diffuse", alone(false, true, false, false)),
+            ("specular", alone(false, false, true, false)),
+            ("all", Terms::default()),
+        ] {
+            if ui
+                .selectable_label(*terms == only, label)
+                .on_hover_text(format!("show {label} only"))
+                .clicked()
+            {
+                *terms = only;
+            }
+        }
+    });
 }
 
 /// "Add" (up to `max` items; selects the new one) and "Remove" (the selected one) buttons for a
@@ -227,6 +266,16 @@ fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     intensity_ui(ui, "I_a", &mut light.ambient);
     intensity_ui(ui, "I_d", &mut light.diffuse);
     intensity_ui(ui, "I_s", &mut light.specular);
+    let mut switches = light.terms.unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.label("this light's terms");
+        ui.checkbox(&mut switches.ambient, "ambient").on_hover_text("k_a I_a");
+        ui.checkbox(&mut switches.diffuse, "diffuse")
+            .on_hover_text("k_d I_d max(l·n, 0)");
+        ui.checkbox(&mut switches.specular, "specular")
+            .on_hover_text("k_s I_s S");
+    });
+    light.terms = (switches != LightTermSwitches::default()).then_some(switches);
     if light.position.is_some() {
         attenuation_ui(ui, &mut light.attenuation, distances);
     }

@@ -84,14 +84,14 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
         ),
     };
     let count = scene.objects.len();
-    let object = scene.objects.get(index).ok_or_else(|| {
-        anyhow::anyhow!(
+    if index >= count {
+        anyhow::bail!(
             "--object {} does not exist: the scene has {count} objects (indices 0 to {})",
             args.object,
             count.saturating_sub(1)
-        )
-    })?;
-    let material = object.material();
+        );
+    }
+    let material = scene.material(index);
     let lights = scene.lights();
     let breakdown = evaluate(&scene.lighting(&lights), &material, position, normal);
     Ok(if args.json {
@@ -228,7 +228,7 @@ pub fn to_text(
     let _ = writeln!(
         s,
         "emission + k_a·A = {}",
-        vec(m.emission + m.ambient * scene.global_ambient)
+        vec(m.emission + m.ambient * scene.lit_global_ambient())
     );
     for (i, (light, t)) in lights.iter().zip(&b.lights).enumerate() {
         let place = match light.kind {

@@ -169,7 +169,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
     let shading = Shading {
         view: &view,
         lighting: &lighting,
-        materials: scene.objects.iter().map(|o| o.material()).collect(),
+        materials: (0..scene.objects.len()).map(|i| scene.material(i)).collect(),
         exact: (0..scene.objects.len()).map(|i| ExactSurface::of(scene, i)).collect(),
         frequency: scene.shading,
     };

@@ -182,7 +182,7 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
             let radius = curvature_radius(object.shape) * object.transform().max_scale();
             let pixels = view.projected_radius(object.translate, radius).max(1.0);
             let faceted = object.shape == Shape::Sphere && object.normals == crate::geometry::NormalMethod::Face;
-            let (geometric, mut shading) = auto_bands(scene, &object.material(), faceted, pixels);
+            let (geometric, mut shading) = auto_bands(scene, &scene.material(index), faceted, pixels);
             if object.normals == NormalMethod::Exact && scene.shading == ShadingFrequency::Fragment {
                 shading = 0;
             }
@@ -329,7 +329,7 @@ pub fn draw_objects(scene: &Scene, view: &View) -> Vec<DrawObject> {
                 index,
                 mesh: object_mesh(scene, index, level)
                     .transformed_by(object.transform().world_from_object(), object.normal_matrix()),
-                material: object.material(),
+                material: scene.material(index),
             }
         })
         .collect()

@@ -81,6 +81,63 @@ impl Default for Camera {
     }
 }
 
+/// Which terms of the model are lit, for the whole scene (lecture, "Adding up the Components"):
+/// the `[terms]` table. All on by default; `ambient = false` drops the global ambient k_a A and
+/// every light's k_a I_a.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Terms {
+    /// k_a A and every k_a I_a.
+    pub ambient: bool,
+    /// Every k_d I_d max(l·n, 0).
+    pub diffuse: bool,
+    /// Every k_s I_s S.
+    pub specular: bool,
+    /// Every material's emission e.
+    pub emission: bool,
+}
+
+impl Default for Terms {
+    fn default() -> Self {
+        Self {
+            ambient: true,
+            diffuse: true,
+            specular: true,
+            emission: true,
+        }
+    }
+}
+
+impl Terms {
+    /// Whether every term is on (the default, not written to files).
+    #[must_use]
+    pub fn all_on(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// Which of one light's terms are lit: a light's optional `terms` table. All on by default.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LightTermSwitches {
+    /// k_a I_a.
+    pub ambient: bool,
+    /// k_d I_d max(l·n, 0).
+    pub diffuse: bool,
+    /// k_s I_s S.
+    pub specular: bool,
+}
+
+impl Default for LightTermSwitches {
+    fn default() -> Self {
+        Self {
+            ambient: true,
+            diffuse: true,
+            specular: true,
+        }
+    }
+}
+
 /// A light as the file writes it: exactly one of `position` (point) or `direction` (directional).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -99,6 +156,9 @@ pub struct LightSpec {
     pub specular: Vec3,
     /// (a, b, c) of f(d) = 1/(a + b d + c d²).
     pub attenuation: Vec3,
+    /// Which of this light's terms are lit (all when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub terms: Option<LightTermSwitches>,
 }
 
 impl Default for LightSpec {
@@ -111,6 +171,7 @@ impl Default for LightSpec {
             diffuse: Vec3::ONE,
             specular: Vec3::ONE,
             attenuation: Vec3::new(1.0, 0.0, 0.0),
+            terms: None,
         }
     }
 }
@@ -346,6 +407,9 @@ pub struct Scene {
     pub lights: Vec<LightSpec>,
     /// The objects, at most [`MAX_OBJECTS`].
     pub objects: Vec<ObjectSpec>,
+    /// Which terms of the model are lit (all when absent).
+    #[serde(skip_serializing_if = "Terms::all_on")]
+    pub terms: Terms,
 }
 
 impl Default for Scene {
@@ -375,6 +439,7 @@ impl Default for Scene {
                     ..ObjectSpec::default()
                 },
             ],
+            terms: Terms::default(),
         }
     }
 }
@@ -383,7 +448,41 @@ impl Scene {
     /// The shading core's lights.
     #[must_use]
     pub fn lights(&self) -> Vec<Light> {
-        self.lights.iter().map(LightSpec::to_light).collect()
+        self.lights.iter().map(|spec| self.light(spec)).collect()
+    }
+
+    /// One light as the shading core sees it, with the terms that are switched off (for the
+    /// scene or for this light) given zero intensity, so every renderer and `eval` drop them.
+    #[must_use]
+    pub fn light(&self, spec: &LightSpec) -> Light {
+        let own = spec.terms.unwrap_or_default();
+        let on = |scene: bool, light: bool, intensity: Vec3| if scene && light { intensity } else { Vec3::ZERO };
+        Light {
+            ambient: on(self.terms.ambient, own.ambient, spec.ambient),
+            diffuse: on(self.terms.diffuse, own.diffuse, spec.diffuse),
+            specular: on(self.terms.specular, own.specular, spec.specular),
+            ..spec.to_light()
+        }
+    }
+
+    /// The global ambient A, or zero when the ambient term is off.
+    #[must_use]
+    pub fn lit_global_ambient(&self) -> Vec3 {
+        if self.terms.ambient {
+            self.global_ambient
+        } else {
+            Vec3::ZERO
+        }
+    }
+
+    /// The resolved material of object `index`, its emission dropped when that term is off.
+    #[must_use]
+    pub fn material(&self, index: usize) -> crate::shading::Material {
+        let mut material = self.objects[index].material();
+        if !self.terms.emission {
+            material.emission = Vec3::ZERO;
+        }
+        material
     }
 
     /// The viewer as the shading core sees it.
@@ -402,7 +501,7 @@ impl Scene {
             model: self.model,
             convention: self.convention,
             viewer: self.viewer(),
-            global_ambient: self.global_ambient,
+            global_ambient: self.lit_global_ambient(),
             lights,
         }
     }

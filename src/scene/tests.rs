@@ -188,3 +188,63 @@ fn save_writes_through_a_temporary_file() {
     assert!(missing.is_err());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn term_switches_zero_what_they_turn_off_and_round_trip() {
+    let text = r#"
+global_ambient = [0.1, 0.1, 0.1]
+
+[terms]
+specular = false
+emission = false
+
+[[lights]]
+position = [5.0, 5.0, 5.0]
+diffuse = [0.7, 0.7, 0.7]
+specular = [0.9, 0.9, 0.9]
+
+[[lights]]
+direction = [0.0, 1.0, 0.0]
+terms = { diffuse = false }
+
+[[objects]]
+material = { preset = "gold", emission = [0.3, 0.0, 0.0] }
+"#;
+    let scene = parse(text, "terms.toml").expect("valid");
+    let lights = scene.lights();
+    assert_eq!(
+        lights[0].diffuse,
+        Vec3::splat(0.7),
+        "diffuse stays on for the first light"
+    );
+    assert_eq!(lights[0].specular, Vec3::ZERO, "specular is off for the scene");
+    assert_eq!(lights[1].diffuse, Vec3::ZERO, "diffuse is off for the second light");
+    assert_eq!(lights[1].ambient, Vec3::splat(0.2), "its ambient stays on");
+    assert_eq!(scene.material(0).emission, Vec3::ZERO, "emission is off");
+    assert_eq!(
+        scene.objects[0].material().emission,
+        Vec3::new(0.3, 0.0, 0.0),
+        "the file keeps it"
+    );
+    assert_eq!(scene.lighting(&lights).global_ambient, Vec3::splat(0.1));
+    let text = scene.to_toml();
+    assert!(text.contains("[terms]") && text.contains("specular = false"), "{text}");
+    assert_eq!(parse(&text, "round.toml").expect("valid"), scene, "round trip");
+    assert!(
+        !Scene::default().to_toml().contains("terms"),
+        "all-on switches are not written"
+    );
+
+    let mut dark = scene.clone();
+    dark.terms.ambient = false;
+    let lights = dark.lights();
+    assert_eq!(
+        dark.lighting(&lights).global_ambient,
+        Vec3::ZERO,
+        "ambient off drops k_a A"
+    );
+    assert!(lights.iter().all(|l| l.ambient == Vec3::ZERO), "and every k_a I_a");
+
+    let error = parse_err("[[lights]]\nposition = [1.0, 1.0, 1.0]\nterms = { emission = false }\n");
+    assert!(error.to_string().contains("emission"), "{error}");
+}

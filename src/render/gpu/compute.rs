@@ -115,7 +115,7 @@ impl Evaluator {
         cases: &[(Vec3, Vec3)],
     ) -> Result<Vec<Vec3>, GpuError> {
         let frame = GpuFrame::new(scene, Mat4::IDENTITY, scene.lights.len());
-        let mut lights: Vec<GpuLight> = scene.lights.iter().map(|l| GpuLight::new(&l.to_light())).collect();
+        let mut lights: Vec<GpuLight> = scene.lights().iter().map(GpuLight::new).collect();
         if lights.is_empty() {
             lights.push(bytemuck::Zeroable::zeroed());
         }

@@ -124,7 +124,7 @@ impl GpuFrame {
         Self {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             viewer: v4(viewer, 0.0),
-            global_ambient: v4(scene.global_ambient, 0.0),
+            global_ambient: v4(scene.lit_global_ambient(), 0.0),
             flags: [
                 u32::from(scene.model == Model::Blinn),
                 u32::from(scene.convention == Convention::OpenGl),
@@ -144,15 +144,15 @@ impl GpuFrame {
 }
 
 impl GpuObject {
-    /// The object's transform and material as the shader reads them.
+    /// The object's transform and `material` (resolved by the scene) as the shader reads them.
     #[must_use]
-    pub fn new(object: &ObjectSpec) -> Self {
+    pub fn new(object: &ObjectSpec, material: Material) -> Self {
         let transform = object.transform();
         Self {
             world_from_object: transform.world_from_object().to_cols_array_2d(),
             normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
             object_from_world: transform.world_from_object().inverse().to_cols_array_2d(),
-            material: GpuMaterial::new(&object.material()),
+            material: GpuMaterial::new(&material),
         }
     }
 }

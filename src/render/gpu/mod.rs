@@ -388,9 +388,10 @@ impl MeshRenderer {
         self.frame_number += 1;
         self.scratch_lights.clear();
         self.scratch_lights
-            .extend(scene.lights.iter().map(|l| GpuLight::new(&l.to_light())));
+            .extend(scene.lights.iter().map(|l| GpuLight::new(&scene.light(l))));
         self.scratch_objects.clear();
-        self.scratch_objects.extend(scene.objects.iter().map(GpuObject::new));
+        self.scratch_objects
+            .extend((0..scene.objects.len()).map(|i| GpuObject::new(&scene.objects[i], scene.material(i))));
         let frame = GpuFrame::for_view(scene, view, scene.lights.len());
         if self.frame_contents != Some(frame) {
             queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&frame));
