@@ -40,6 +40,8 @@ struct Frame {
     eye: vec4<f32>,
     // The unit view direction (the orthographic view ray).
     forward: vec4<f32>,
+    // x: the exposure every displayed colour is multiplied by before clamping.
+    display: vec4<f32>,
 }
 
 const MAX_ATTENUATION: f32 = 1.0e6;

@@ -53,6 +53,11 @@ struct VertexIn {
     @location(2) surface: vec3<f32>,
 }
 
+// A colour as shown: times the exposure, clamped to [0, 1] (Scene::displayed).
+fn displayed(c: vec3<f32>) -> vec3<f32> {
+    return clamp(u_frame.display.x * c, vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
 // Per-fragment lighting: what gets interpolated (the normal is renormalized by `shade`).
 struct FragmentIn {
     @builtin(position) clip: vec4<f32>,
@@ -102,13 +107,13 @@ fn vs_fragment_lit(vertex: VertexIn) -> FragmentIn {
 fn vs_vertex_lit(vertex: VertexIn) -> ColorIn {
     let world = to_world(vertex);
     let c = shade(u_object.material, world.world_position, world.world_normal);
-    return ColorIn(world.clip, clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)));
+    return ColorIn(world.clip, displayed(c));
 }
 
 @fragment
 fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
     let c = shade(u_object.material, in.world_position, in.world_normal);
-    return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    return vec4<f32>(displayed(c), 1.0);
 }
 
 // The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
@@ -120,7 +125,7 @@ fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
     let point = to_world_point(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD));
     let c = shade(u_object.material, point.position, point.normal);
-    return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    return vec4<f32>(displayed(c), 1.0);
 }
 
 struct CastOut {
@@ -141,7 +146,7 @@ fn fs_sphere_cast(in: FragmentIn) -> CastOut {
     let point = to_world_point(hit.point);
     let clip = u_frame.clip_from_world * vec4<f32>(point.position, 1.0);
     let c = shade(u_object.material, point.position, point.normal);
-    return CastOut(vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0), clip.z / clip.w);
+    return CastOut(vec4<f32>(displayed(c), 1.0), clip.z / clip.w);
 }
 
 @fragment

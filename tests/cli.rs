@@ -80,6 +80,13 @@ fn eval_json_gives_the_hand_computed_lecture_numbers() {
     assert_eq!(number(&light["attenuation"]), 1.0);
     assert!((number(&light["h"][0]) - 0.382_683_4).abs() < 1e-6);
 
+    let exposed = write(&dir, "exposed.toml", &format!("exposure = 8.0\n{LECTURE_SCENE}"));
+    let exposed = eval_json(&exposed, &["--model", "phong"]);
+    assert_eq!(
+        exposed["color"], phong["color"],
+        "eval never applies the display exposure"
+    );
+
     let blinn = eval_json(&scene, &["--model", "blinn"]);
     assert!((number(&blinn["specular"][1]) - 0.424_632).abs() < 1e-6, "{blinn}");
     assert!((number(&blinn["unclamped"][2]) - 0.798_185_4).abs() < 1e-6);

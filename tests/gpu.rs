@@ -93,6 +93,7 @@ fn gpu_layout_matches_wgsl() {
                 ("flags", offset_of!(GpuFrame, flags)),
                 ("eye", offset_of!(GpuFrame, eye)),
                 ("forward", offset_of!(GpuFrame, forward)),
+                ("display", offset_of!(GpuFrame, display)),
             ],
         ),
         (
@@ -490,7 +491,7 @@ fn renderer_uploads_what_the_scene_says() {
 type SceneEdit = fn(&mut Scene);
 
 #[test]
-fn term_switches_match_on_gpu_and_cpu() {
+fn term_switches_and_exposure_match_on_gpu_and_cpu() {
     let Some(mut gpu) = gpu(Offscreen::new) else { return };
     let (w, h) = (160, 120);
     let mut base = with_conventions(
@@ -500,7 +501,7 @@ fn term_switches_match_on_gpu_and_cpu() {
     base.global_ambient = Vec3::splat(0.2);
     base.objects[0].material.emission = Some(Vec3::new(0.1, 0.0, 0.05));
     let all_on = cpu_render(&base, w, h, SphereMode::Tessellated);
-    let variants: [(&str, SceneEdit); 5] = [
+    let variants: [(&str, SceneEdit); 6] = [
         ("specular off", |s| s.terms.specular = false),
         ("diffuse alone", |s| {
             s.terms = scene::Terms {
@@ -512,6 +513,7 @@ fn term_switches_match_on_gpu_and_cpu() {
         }),
         ("ambient off", |s| s.terms.ambient = false),
         ("emission off", |s| s.terms.emission = false),
+        ("exposure 4", |s| s.exposure = 4.0),
         ("the light's specular off", |s| {
             s.lights[0].terms = Some(scene::LightTermSwitches {
                 specular: false,

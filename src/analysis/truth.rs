@@ -12,7 +12,7 @@ use crate::geometry::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, patch_point, ray_patch
 use crate::render::cpu::{Frame, SphereMode, rasterize_attribute, render};
 use crate::render::{View, to_rgba8};
 use crate::scene::{Scene, Shape, Tessellation};
-use crate::shading::{clamp_color, shade};
+use crate::shading::shade;
 
 /// Level of the tessellation that seeds the patch intersection.
 const SEED_LEVEL: u32 = 32;
@@ -57,7 +57,7 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
                 };
                 let point = patch_point(&patches[patch], hit, TEAPOT_OUTWARD);
                 let position = world_from_object.transform_point3(point.position);
-                let color = clamp_color(shade(&lighting, &material, position, normal_matrix * point.normal));
+                let color = scene.displayed(shade(&lighting, &material, position, normal_matrix * point.normal));
                 frame.pixels[i] = to_rgba8(color);
             }
         }

@@ -157,6 +157,16 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
     intensity_ui(ui, "A (global ambient)", &mut scene.global_ambient);
     rgb_ui(ui, "background", &mut scene.background);
     terms_ui(ui, &mut scene.terms);
+    ui.horizontal(|ui| {
+        let label = ui.label("exposure");
+        ui.add(
+            egui::Slider::new(&mut scene.exposure, scene::MIN_EXPOSURE..=scene::MAX_EXPOSURE)
+                .logarithmic(true)
+                .max_decimals(3),
+        )
+        .labelled_by(label.id)
+        .on_hover_text("a display aid: every colour times this before clamping, so dim terms show (1 = off; eval never applies it)");
+    });
 }
 
 /// The scene's term switches (the slide "Adding up the Components"), each with "alone".

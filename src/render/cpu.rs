@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::{DrawObject, ExactSurface, View, draw_objects, to_rgba8};
 use crate::scene::{Scene, ShadingFrequency, Shape};
-use crate::shading::{Lighting, Material, clamp_color, shade};
+use crate::shading::{Lighting, Material, shade};
 
 /// How the CPU renderer draws spheres.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -151,7 +151,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
         .iter()
         .filter(|o| !(spheres == SphereMode::Exact && scene.objects[o.index].shape == Shape::Sphere))
         .collect();
-    let triangles = screen_triangles(&rasterized, &view, &lighting, scene.shading);
+    let triangles = screen_triangles(&rasterized, &view, &lighting, scene);
     let exact_spheres: Vec<(usize, Mat4, Material)> = match spheres {
         SphereMode::Tessellated => Vec::new(),
         SphereMode::Exact => objects
@@ -171,7 +171,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
         lighting: &lighting,
         materials: (0..scene.objects.len()).map(|i| scene.material(i)).collect(),
         exact: (0..scene.objects.len()).map(|i| ExactSurface::of(scene, i)).collect(),
-        frequency: scene.shading,
+        scene,
     };
     let background = to_rgba8(scene.background);
     let size = (width * height) as usize;
@@ -194,7 +194,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
                 depth,
             };
             for (index, world_from_object, material) in &exact_spheres {
-                target.ray_cast_sphere(&view, &lighting, *index as u32, world_from_object, material);
+                target.ray_cast_sphere(&shading, *index as u32, world_from_object, material);
             }
             for triangle in &triangles {
                 target.rasterize(triangle, &shading);
@@ -214,7 +214,7 @@ fn screen_triangles(
     objects: &[&DrawObject],
     view: &View,
     lighting: &Lighting<'_>,
-    frequency: ShadingFrequency,
+    scene: &Scene,
 ) -> Vec<ScreenTriangle> {
     let mut out = Vec::new();
     for object in objects {
@@ -229,8 +229,8 @@ fn screen_triangles(
                 position,
                 normal,
                 surface: mesh.surface.get(i).copied().unwrap_or(Vec3::ZERO),
-                color: match frequency {
-                    ShadingFrequency::Vertex => clamp_color(shade(lighting, &object.material, position, normal)),
+                color: match scene.shading {
+                    ShadingFrequency::Vertex => scene.displayed(shade(lighting, &object.material, position, normal)),
                     ShadingFrequency::Fragment => Vec3::ZERO,
                 },
             })
@@ -321,7 +321,8 @@ struct Shading<'a> {
     materials: Vec<Material>,
     /// Per object, its exact surface when its normals are `exact`.
     exact: Vec<Option<ExactSurface>>,
-    frequency: ShadingFrequency,
+    /// The scene, for its shading frequency and how colours are displayed.
+    scene: &'a Scene,
 }
 
 /// A band of rows of the frame, owned by one thread.
@@ -353,7 +354,7 @@ impl Band<'_> {
         let exact = shading.exact[t.object as usize];
         t.for_each_pixel(self.rows(), self.width, |x, y, pixel| {
             let mut depth = pixel.depth;
-            let color = match shading.frequency {
+            let color = match shading.scene.shading {
                 ShadingFrequency::Vertex => pixel.interpolate(|s| s.color),
                 ShadingFrequency::Fragment => {
                     let chord = pixel.interpolate(|s| s.position);
@@ -370,7 +371,9 @@ impl Band<'_> {
                         }
                         None => (chord, pixel.interpolate(|s| s.normal)),
                     };
-                    clamp_color(shade(shading.lighting, material, position, normal))
+                    shading
+                        .scene
+                        .displayed(shade(shading.lighting, material, position, normal))
                 }
             };
             self.write(x, y, depth, t.object, color);
@@ -378,14 +381,8 @@ impl Band<'_> {
     }
 
     /// Ray-casts the exact sphere world_from_object · (unit sphere) into this band.
-    fn ray_cast_sphere(
-        &mut self,
-        view: &View,
-        lighting: &Lighting<'_>,
-        object: u32,
-        world_from_object: &Mat4,
-        material: &Material,
-    ) {
+    fn ray_cast_sphere(&mut self, shading: &Shading<'_>, object: u32, world_from_object: &Mat4, material: &Material) {
+        let (view, lighting, scene) = (shading.view, shading.lighting, shading.scene);
         let object_from_world = world_from_object.inverse();
         let normal_matrix = object_from_world.transpose();
         for y in self.rows() {
@@ -402,7 +399,7 @@ impl Band<'_> {
                 let position = world_from_object.transform_point3(p_object);
                 let normal = normal_matrix.transform_vector3(p_object);
                 let clip = view.clip(position);
-                let color = clamp_color(shade(lighting, material, position, normal));
+                let color = scene.displayed(shade(lighting, material, position, normal));
                 self.write(x, y, clip.z / clip.w, object, color);
             }
         }

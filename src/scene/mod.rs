@@ -9,7 +9,9 @@ mod validate;
 
 pub use load::{SceneError, load, parse, save, write_atomically};
 pub use presets::{DEFAULT_PRESET, preset_material, preset_names, red_book_names};
-pub use validate::{FieldError, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION};
+pub use validate::{
+    FieldError, MAX_EXPOSURE, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_EXPOSURE, MIN_TESSELLATION,
+};
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
@@ -410,6 +412,15 @@ pub struct Scene {
     /// Which terms of the model are lit (all when absent).
     #[serde(skip_serializing_if = "Terms::all_on")]
     pub terms: Terms,
+    /// A display aid: every rendered colour is multiplied by this before it is clamped, so dim
+    /// terms become visible (1, the default, is off). Never applied by `eval`.
+    #[serde(skip_serializing_if = "is_one")]
+    pub exposure: f32,
+}
+
+/// Whether an exposure is the default 1 (not written to files; serde passes a reference).
+fn is_one(x: &f32) -> bool {
+    *x == 1.0
 }
 
 impl Default for Scene {
@@ -440,6 +451,7 @@ impl Default for Scene {
                 },
             ],
             terms: Terms::default(),
+            exposure: 1.0,
         }
     }
 }
@@ -463,6 +475,12 @@ impl Scene {
             specular: on(self.terms.specular, own.specular, spec.specular),
             ..spec.to_light()
         }
+    }
+
+    /// A rendered colour as shown: multiplied by the exposure and clamped to [0, 1].
+    #[must_use]
+    pub fn displayed(&self, color: Vec3) -> Vec3 {
+        crate::shading::clamp_color(self.exposure * color)
     }
 
     /// The global ambient A, or zero when the ambient term is off.

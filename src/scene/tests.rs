@@ -248,3 +248,19 @@ material = { preset = "gold", emission = [0.3, 0.0, 0.0] }
     let error = parse_err("[[lights]]\nposition = [1.0, 1.0, 1.0]\nterms = { emission = false }\n");
     assert!(error.to_string().contains("emission"), "{error}");
 }
+
+#[test]
+fn exposure_is_a_display_multiplier_validated_and_round_tripped() {
+    let scene = parse("exposure = 8.0\n", "exposure.toml").expect("valid");
+    assert_eq!(
+        scene.displayed(Vec3::new(0.05, 0.2, 0.0)),
+        Vec3::new(0.4, 1.0, 0.0),
+        "times 8, clamped"
+    );
+    assert_eq!(parse(&scene.to_toml(), "round.toml").expect("valid"), scene);
+    let error = parse_err("exposure = 0.0\n");
+    assert!(
+        error.to_string().contains("exposure") && error.to_string().contains("[0.015625, 64]"),
+        "{error}"
+    );
+}

@@ -40,6 +40,11 @@ fn fail(path: &str, message: String) -> Check {
     })
 }
 
+/// Smallest and largest view exposure.
+pub const MIN_EXPOSURE: f32 = 1.0 / 64.0;
+/// Largest view exposure.
+pub const MAX_EXPOSURE: f32 = 64.0;
+
 fn number_in(path: &str, x: f32, lo: f32, hi: f32) -> Check {
     if x.is_finite() && (lo..=hi).contains(&x) {
         Ok(())
@@ -73,6 +78,7 @@ impl Scene {
     pub fn validate(&self) -> Result<(), FieldError> {
         vector_in("background", self.background, 0.0, 1.0)?;
         vector_in("global_ambient", self.global_ambient, 0.0, MAX_INTENSITY)?;
+        number_in("exposure", self.exposure, MIN_EXPOSURE, MAX_EXPOSURE)?;
         self.camera.validate()?;
         if self.lights.len() > MAX_LIGHTS {
             return fail(

@@ -59,6 +59,8 @@ pub struct GpuFrame {
     pub eye: [f32; 4],
     /// The unit view direction (the orthographic view ray).
     pub forward: [f32; 4],
+    /// x: the exposure every displayed colour is multiplied by before clamping.
+    pub display: [f32; 4],
 }
 
 /// WGSL `Object`.
@@ -133,6 +135,7 @@ impl GpuFrame {
             ],
             eye: v4(scene.camera.eye, if perspective { 1.0 } else { 0.0 }),
             forward: v4(forward, 0.0),
+            display: [scene.exposure, 0.0, 0.0, 0.0],
         }
     }
 
