@@ -215,3 +215,38 @@ fn auto_level_sits_on_each_methods_measured_front() {
     let configured = configure(&scene, fragment_auto.method, Some(4));
     assert_eq!(configured.objects[0].tessellation, Tessellation::Level(4));
 }
+
+#[test]
+fn specular_lobes_follow_the_lecture_formulas() {
+    use shading_explorer::analysis::studies::{best_beta_for_light, lobes};
+    let (alpha, beta, light) = (32.0f32, 128.0f32, 30.0f32);
+    let curves = lobes(alpha, beta, light);
+    assert_eq!(curves.phong.len(), 181);
+    for (&(view, phong), &(_, blinn)) in curves.phong.iter().zip(&curves.blinn) {
+        // In the plane, v·r = cos(θ_v + θ_l) and n·h = cos((θ_v + θ_l)/2).
+        let off = (view + f64::from(light)).to_radians();
+        let expected_phong = off.cos().max(0.0).powf(f64::from(alpha));
+        let expected_blinn = (0.5 * off).cos().max(0.0).powf(f64::from(beta));
+        assert!(
+            (phong - expected_phong).abs() < 1e-5,
+            "Phong at {view}°: {phong} against {expected_phong}"
+        );
+        assert!(
+            (blinn - expected_blinn).abs() < 1e-5,
+            "Blinn at {view}°: {blinn} against {expected_blinn}"
+        );
+    }
+    let peak = curves
+        .phong
+        .iter()
+        .copied()
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    assert_eq!(peak, (-30.0, 1.0), "Phong peaks at the mirror direction");
+    // The study's light 20° from the eye gives β ≈ 3.95α (README, chart 2); 10° from n is that.
+    let best = best_beta_for_light(alpha, 10.0);
+    assert!(
+        (3.6 * alpha..4.2 * alpha).contains(&best),
+        "best β {best} for α {alpha}"
+    );
+    assert_eq!(best_beta_for_light(0.0, 10.0), 0.0, "flat lobes at α = 0");
+}

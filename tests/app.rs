@@ -207,3 +207,13 @@ fn the_saved_state_reopens_and_a_broken_one_falls_back_with_a_note() {
     );
     assert!(note.contains("no-such-scene.toml"), "the note names the file: {note}");
 }
+
+#[test]
+fn the_specular_lobe_window_shows_both_models_and_the_best_beta() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.get_by_label("Specular lobe…").click();
+    harness.run();
+    // The default scene's gold: α = 51.2, β following it at the default ratio 4.
+    harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β for this light");
+}

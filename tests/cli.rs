@@ -350,3 +350,45 @@ fn eval_at_a_pixel_reports_the_exact_surface_point() {
     assert!(!miss.status.success());
     assert!(String::from_utf8_lossy(&miss.stderr).contains("no surface there"));
 }
+
+#[test]
+fn lobe_chart_writes_the_plot_and_its_numbers() {
+    let dir = scratch("lobe");
+    let (png, csv) = (dir.join("lobe.png"), dir.join("lobe.csv"));
+    let out = binary()
+        .args([
+            "chart",
+            "scenes/sphere.toml",
+            "--kind",
+            "lobe",
+            "--light-angle",
+            "20",
+            "-o",
+        ])
+        .arg(&png)
+        .arg("--csv")
+        .arg(&csv)
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(image::open(&png).is_ok(), "a PNG");
+    let text = std::fs::read_to_string(&csv).expect("the CSV");
+    assert!(text.starts_with("view_deg,phong,blinn,blinn_best\n"), "{text}");
+    let peak: Vec<f64> = text
+        .lines()
+        .find(|line| line.starts_with("-20,"))
+        .expect("a row at the mirror direction")
+        .split(',')
+        .skip(1)
+        .map(|v| v.parse().expect("a number"))
+        .collect();
+    assert!(
+        peak.iter().all(|&s| s > 0.99999),
+        "all three peak at the mirror direction: {peak:?}"
+    );
+    let bad = binary()
+        .args(["chart", "--kind", "lobe", "--light-angle", "95", "-o", "x.png"])
+        .output()
+        .expect("runs");
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("[0, 89]"));
+}

@@ -1,14 +1,18 @@
-//! The studies behind charts 2 to 4: matching β to α, the sphere's normal methods, and
-//! Gouraud shading missing the highlight. Each returns the chart and its CSV.
+//! The studies behind charts 2 to 5: matching β to α, the sphere's normal methods, Gouraud
+//! shading missing the highlight, and the specular lobes. Each returns the chart and its CSV.
 
 use glam::Vec3;
 
+use plotters::prelude::*;
+
 use super::chart::{LEVELS, Series, draw_log_chart};
-use super::{ground_truth, measure};
+use super::{font, ground_truth, measure};
 use crate::geometry::{NormalMethod, sphere, sphere_derivatives};
 use crate::render::cpu::{SphereMode, render};
 use crate::scene::{LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Tessellation, ViewerMode};
-use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer, shade};
+use crate::shading::{
+    Convention, Light, LightKind, Lighting, Material, Model, Viewer, halfway, reflect, shade, specular_power,
+};
 
 /// α values of the β study.
 const ALPHAS: [f32; 10] = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0];
@@ -263,4 +267,116 @@ pub fn gouraud_chart(render_size: (u32, u32), size: (u32, u32)) -> Result<(image
         size,
     )?;
     Ok((chart, csv))
+}
+
+/// The specular lobes in the plane of l and n (lecture, "Modified Phong Model"): S against the
+/// view angle θ_v from n (degrees, −90 to 90, negative on the far side from the light, where
+/// the mirror direction r lies), for a light θ_l from n.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lobes {
+    /// Phong's max(v·r, 0)^α.
+    pub phong: Vec<(f64, f64)>,
+    /// Blinn's max(n·h, 0)^β.
+    pub blinn: Vec<(f64, f64)>,
+}
+
+/// The point at `degrees` from n toward +x in the plane of l and n (n = +y).
+fn in_plane(degrees: f32) -> Vec3 {
+    let (s, c) = degrees.to_radians().sin_cos();
+    Vec3::new(s, c, 0.0)
+}
+
+/// Both lobes for exponents `alpha` and `beta` and a light `light_deg` from n, one sample per
+/// degree, each computed by the shading core's `reflect`, `halfway` and `specular_power`.
+#[must_use]
+pub fn lobes(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
+    let n = Vec3::Y;
+    let l = in_plane(light_deg);
+    let r = reflect(l, n);
+    let mut out = Lobes {
+        phong: Vec::with_capacity(181),
+        blinn: Vec::with_capacity(181),
+    };
+    for step in 0..=180u8 {
+        let view_deg = f32::from(step) - 90.0;
+        let v = in_plane(view_deg);
+        let n_dot_h = halfway(l, v).map_or(0.0, |h| n.dot(h));
+        out.phong
+            .push((f64::from(view_deg), f64::from(specular_power(v.dot(r), alpha))));
+        out.blinn
+            .push((f64::from(view_deg), f64::from(specular_power(n_dot_h, beta))));
+    }
+    out
+}
+
+/// The β whose Blinn image best matches Phong's α (the `chart --kind beta` study) for a light
+/// `light_deg` from the normal seen along its mirror direction: the study's light then lies
+/// 2 `light_deg` from the eye.
+/// With α = 0 both lobes are flat (0^0 = 1 wherever lit) and β = 0 matches.
+#[must_use]
+pub fn best_beta_for_light(alpha: f32, light_deg: f32) -> f32 {
+    if alpha <= 0.0 {
+        return 0.0;
+    }
+    let angle = (2.0 * light_deg).to_radians();
+    best_beta(&sphere_normals(48), Vec3::new(angle.sin(), 0.0, angle.cos()), alpha).0
+}
+
+/// `chart --kind lobe`: both lobes for `material` and a light `light_deg` from n, with Blinn at
+/// the best-matching β beside the material's own β.
+pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Result<(image::RgbImage, String), String> {
+    let (alpha, beta) = (material.shininess, material.halfway_exponent);
+    let best = best_beta_for_light(alpha, light_deg);
+    let (own, matched) = (lobes(alpha, beta, light_deg), lobes(alpha, best, light_deg));
+    let mut csv = String::from("view_deg,phong,blinn,blinn_best\n");
+    for ((p, b), m) in own.phong.iter().zip(&own.blinn).zip(&matched.blinn) {
+        csv.push_str(&format!("{},{:.6},{:.6},{:.6}\n", p.0, p.1, b.1, m.1));
+    }
+    let series = [
+        (format!("Phong (v·r)^α, α = {alpha}"), own.phong, 0),
+        (format!("Blinn (n·h)^β, β = {beta}"), own.blinn, 1),
+        (format!("Blinn at the best β = {best:.1}"), matched.blinn, 2),
+    ];
+    font::ensure_registered();
+    let (w, h) = size;
+    let mut buffer = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let title = format!("specular lobes in the plane of l and n, light {light_deg}° from n");
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, (font::FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(-90.0..90.0, 0.0..1.05)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("view angle θ_v from n (degrees)")
+            .y_desc("S")
+            .label_style((font::FAMILY, 14))
+            .axis_desc_style((font::FAMILY, 15))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (label, points, color) in series {
+            let color = Palette99::pick(color).to_rgba();
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], color.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .label_font((font::FAMILY, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let image = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| "chart buffer size".to_owned())?;
+    Ok((image, csv))
 }

@@ -67,10 +67,47 @@ pub struct ExplorerApp {
     pub speed: SpeedWindow,
     /// The one-line explanation of the gallery case on show, if any.
     pub explanation: String,
+    /// The specular lobe plot's light angle and its cached best β.
+    pub lobe: LobeView,
     /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
     inspection: Option<(crate::cli::Probe, Arc<Scene>, String)>,
     options: Options,
     frames: u64,
+}
+
+/// The specular lobe plot's state: its light angle from the normal, and the best-matching β
+/// last computed (for which α and angle), so the study runs only when they change.
+#[derive(Clone, Debug)]
+pub struct LobeView {
+    /// Whether its window is open.
+    pub open: bool,
+    /// The light's angle from n, in degrees.
+    pub light_deg: f32,
+    best: Option<(f32, f32, f32)>,
+}
+
+impl Default for LobeView {
+    fn default() -> Self {
+        Self {
+            open: false,
+            light_deg: 30.0,
+            best: None,
+        }
+    }
+}
+
+impl LobeView {
+    /// The β that matches `alpha` best for the current light angle (cached).
+    pub fn best_beta(&mut self, alpha: f32) -> f32 {
+        match self.best {
+            Some((a, angle, beta)) if a == alpha && angle == self.light_deg => beta,
+            _ => {
+                let beta = crate::analysis::studies::best_beta_for_light(alpha, self.light_deg);
+                self.best = Some((alpha, self.light_deg, beta));
+                beta
+            }
+        }
+    }
 }
 
 /// The scene the app opens with, and a note for the user: the `--scene` file if given, else
@@ -136,6 +173,7 @@ impl ExplorerApp {
             compare: CompareWindow::default(),
             speed: SpeedWindow::default(),
             explanation: String::new(),
+            lobe: LobeView::default(),
             inspection: None,
             options,
             frames: 0,
@@ -178,6 +216,20 @@ impl ExplorerApp {
             .ok_or_else(|| anyhow::anyhow!("no GPU viewport to capture"))?;
         let image = viewport.capture(&self.scene)?;
         crate::cli::write_png(&image, path)
+    }
+
+    /// The specular lobe window, for the selected object's material.
+    fn lobe_window(&mut self, ctx: &egui::Context) {
+        if !self.lobe.open || self.selected_object >= self.scene.objects.len() {
+            return;
+        }
+        let material = self.scene.material(self.selected_object);
+        let mut open = true;
+        egui::Window::new("Specular lobe")
+            .open(&mut open)
+            .default_width(460.0)
+            .show(ctx, |ui| panel::lobe_ui(&mut self.lobe, ui, &material));
+        self.lobe.open = open;
     }
 
     /// The inspector: every term of the model at the surface point last clicked.
@@ -244,6 +296,7 @@ impl eframe::App for ExplorerApp {
         self.compare
             .ui(&ctx, &self.scene, self.viewport.as_mut().map(Viewport::offscreen_mut));
         self.speed.ui(&ctx, &self.scene, self.viewport.as_ref());
+        self.lobe_window(&ctx);
         if let Some(path) = self.options.screenshot.clone()
             && self.frames == 4
         {

@@ -82,6 +82,9 @@ fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         if ui.button("Speed vs accuracy…").clicked() {
             app.speed.open = true;
         }
+        if ui.button("Specular lobe…").clicked() {
+            app.lobe.open = true;
+        }
     });
 }
 
@@ -430,6 +433,50 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     material_ui(ui, &mut object.material);
 }
 
+/// The specular lobe plot: Phong's (v·r)^α and Blinn's (n·h)^β against the view angle in the
+/// plane of l and n, for the selected material and a light angle of the user's choosing, with
+/// the β that matches α best for that light (the `chart --kind beta` study) beside the current β.
+pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::shading::Material) {
+    ui.horizontal(|ui| {
+        let label = ui.label("light from n");
+        ui.add(egui::Slider::new(&mut lobe.light_deg, 0.0..=89.0).suffix("°"))
+            .labelled_by(label.id);
+    });
+    let (alpha, beta) = (material.shininess, material.halfway_exponent);
+    let best = lobe.best_beta(alpha);
+    ui.label(format!(
+        "α = {alpha:.4}, β = {beta:.4} (β/α = {:.2}); best β for this light: {best:.1} (β/α = {:.2})",
+        beta / alpha.max(1e-6),
+        best / alpha.max(1e-6)
+    ));
+    let curves = crate::analysis::studies::lobes(alpha, beta, lobe.light_deg);
+    let matched = crate::analysis::studies::lobes(alpha, best, lobe.light_deg);
+    let line = |name: &str, points: &[(f64, f64)]| {
+        egui_plot::Line::new(
+            name.to_owned(),
+            points
+                .iter()
+                .map(|&(x, y)| [x, y])
+                .collect::<egui_plot::PlotPoints<'_>>(),
+        )
+    };
+    egui_plot::Plot::new("specular lobe")
+        .height(220.0)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .include_y(0.0)
+        .include_y(1.0)
+        .x_axis_label("view angle from n (°)")
+        .legend(egui_plot::Legend::default())
+        .show(ui, |plot| {
+            plot.line(line("Phong (v·r)^α", &curves.phong));
+            plot.line(line("Blinn (n·h)^β", &curves.blinn));
+            plot.line(line("Blinn at the best β", &matched.blinn));
+            plot.vline(egui_plot::VLine::new("mirror direction r", f64::from(-lobe.light_deg)));
+        });
+}
+
 fn object_name(object: &ObjectSpec, index: usize) -> String {
     let preset = object.material.preset.as_deref().unwrap_or(scene::DEFAULT_PRESET);
     format!("{index}: {:?}, {preset}", object.shape)
@@ -486,17 +533,32 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
             .text("α"),
     );
     let mut linked = spec.halfway_exponent.is_none();
+    let mut ratio = spec.halfway_ratio.unwrap_or(scene::DEFAULT_HALFWAY_RATIO);
+    let ratio_before = ratio;
+    ui.add_enabled(
+        !linked,
+        egui::Slider::new(&mut material.halfway_exponent, 0.0..=40_000.0)
+            .logarithmic(true)
+            .smallest_positive(0.1)
+            .text("β"),
+    );
     ui.horizontal(|ui| {
-        ui.add_enabled(
-            !linked,
-            egui::Slider::new(&mut material.halfway_exponent, 0.0..=40_000.0)
-                .logarithmic(true)
-                .smallest_positive(0.1)
-                .text("β"),
+        ui.checkbox(&mut linked, "match α: β =")
+            .on_hover_text("β follows α at this ratio (4: the halfway angle is half the r–v angle)");
+        let drag = ui.add_enabled(
+            linked,
+            egui::DragValue::new(&mut ratio)
+                .range(scene::MIN_HALFWAY_RATIO..=scene::MAX_HALFWAY_RATIO)
+                .speed(0.01)
+                .max_decimals(2),
         );
-        ui.checkbox(&mut linked, "match α (β = 4α)");
+        let label = ui.label("α");
+        drag.labelled_by(label.id);
     });
-    if material != before || linked != spec.halfway_exponent.is_none() {
+    if linked && ratio != ratio_before {
+        material.halfway_exponent = ratio * material.shininess;
+    }
+    if material != before || linked != spec.halfway_exponent.is_none() || ratio != ratio_before {
         *spec = MaterialSpec {
             preset: spec.preset.clone(),
             ambient: Some(material.ambient),
@@ -505,6 +567,7 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
             emission: Some(material.emission),
             shininess: Some(material.shininess),
             halfway_exponent: (!linked).then_some(material.halfway_exponent),
+            halfway_ratio: (ratio != scene::DEFAULT_HALFWAY_RATIO).then_some(ratio),
         };
     }
 }

@@ -18,6 +18,9 @@ pub enum ChartKind {
     Normals,
     /// Gouraud's highlight-peak error against tessellation for several α.
     Gouraud,
+    /// The specular lobes of Phong and Blinn in the plane of l and n, for the scene's first
+    /// object and a light `--light-angle` from the normal, with the best-matching β.
+    Lobe,
 }
 
 /// Arguments of `chart`.
@@ -43,6 +46,17 @@ pub struct ChartArgs {
     /// Renderer to time [default: gpu, falling back to cpu].
     #[arg(long, value_enum)]
     pub backend: Option<Backend>,
+    /// For the lobe chart: the light's angle from the normal, in degrees [0, 89].
+    #[arg(long, default_value_t = 30.0, value_parser = parse_light_angle)]
+    pub light_angle: f32,
+}
+
+/// Parses a light angle in degrees, in [0, 89] (for clap).
+fn parse_light_angle(text: &str) -> Result<f32, String> {
+    match text.trim().parse::<f32>() {
+        Ok(v) if (0.0..=89.0).contains(&v) => Ok(v),
+        _ => Err(format!("\"{text}\" must be an angle in degrees in [0, 89]")),
+    }
 }
 
 const CHART_SIZE: (u32, u32) = (960, 640);
@@ -79,6 +93,13 @@ pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
         ChartKind::Beta => studies::beta_chart(CHART_SIZE).map_err(anyhow::Error::msg)?,
         ChartKind::Normals => studies::normals_chart(CHART_SIZE).map_err(anyhow::Error::msg)?,
         ChartKind::Gouraud => studies::gouraud_chart(args.size, CHART_SIZE).map_err(anyhow::Error::msg)?,
+        ChartKind::Lobe => {
+            let scene = scene_or_default(args.scene.as_deref())?;
+            if scene.objects.is_empty() {
+                anyhow::bail!("the lobe chart uses the scene's first object, and the scene has none");
+            }
+            studies::lobe_chart(&scene.material(0), args.light_angle, CHART_SIZE).map_err(anyhow::Error::msg)?
+        }
     };
     write_png(&image::DynamicImage::ImageRgb8(image).to_rgba8(), &args.output)?;
     if let Some(path) = &args.csv {

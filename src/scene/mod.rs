@@ -10,7 +10,8 @@ mod validate;
 pub use load::{SceneError, load, parse, save, write_atomically};
 pub use presets::{DEFAULT_PRESET, preset_material, preset_names, red_book_names};
 pub use validate::{
-    FieldError, MAX_EXPOSURE, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_EXPOSURE, MIN_TESSELLATION,
+    FieldError, MAX_EXPOSURE, MAX_HALFWAY_RATIO, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_EXPOSURE,
+    MIN_HALFWAY_RATIO, MIN_TESSELLATION,
 };
 
 use glam::Vec3;
@@ -276,10 +277,17 @@ pub struct MaterialSpec {
     /// α.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shininess: Option<f32>,
-    /// β; when absent, β = 4α (the coplanar match of the halfway angle).
+    /// β; when absent, β = `halfway_ratio` × α ("match α").
     #[serde(skip_serializing_if = "Option::is_none")]
     pub halfway_exponent: Option<f32>,
+    /// β/α while β follows α; when absent, 4 (the coplanar match of the halfway angle: it is
+    /// half the r–v angle). `chart --kind beta` shows other light angles want other ratios.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub halfway_ratio: Option<f32>,
 }
+
+/// β/α while β follows α and the file gives no `halfway_ratio`.
+pub const DEFAULT_HALFWAY_RATIO: f32 = 4.0;
 
 impl MaterialSpec {
     /// The material: the preset's values with this spec's fields on top; `None` for an unknown preset.
@@ -293,7 +301,9 @@ impl MaterialSpec {
             specular: self.specular.unwrap_or(base.specular),
             emission: self.emission.unwrap_or(base.emission),
             shininess,
-            halfway_exponent: self.halfway_exponent.unwrap_or(4.0 * shininess),
+            halfway_exponent: self
+                .halfway_exponent
+                .unwrap_or(self.halfway_ratio.unwrap_or(DEFAULT_HALFWAY_RATIO) * shininess),
         })
     }
 

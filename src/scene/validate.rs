@@ -40,6 +40,11 @@ fn fail(path: &str, message: String) -> Check {
     })
 }
 
+/// Smallest β/α while β follows α.
+pub const MIN_HALFWAY_RATIO: f32 = 0.25;
+/// Largest β/α while β follows α (the largest β is 4 times the largest α).
+pub const MAX_HALFWAY_RATIO: f32 = 4.0;
+
 /// Smallest and largest view exposure.
 pub const MIN_EXPOSURE: f32 = 1.0 / 64.0;
 /// Largest view exposure.
@@ -211,6 +216,14 @@ impl MaterialSpec {
         }
         if let Some(alpha) = self.shininess {
             number_in(&format!("{path}.shininess"), alpha, 0.0, MAX_EXPONENT)?;
+        }
+        if let Some(ratio) = self.halfway_ratio {
+            number_in(
+                &format!("{path}.halfway_ratio"),
+                ratio,
+                MIN_HALFWAY_RATIO,
+                MAX_HALFWAY_RATIO,
+            )?;
         }
         if let Some(beta) = self.halfway_exponent {
             number_in(&format!("{path}.halfway_exponent"), beta, 0.0, 4.0 * MAX_EXPONENT)?;
