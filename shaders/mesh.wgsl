@@ -58,6 +58,19 @@ fn displayed(c: vec3<f32>) -> vec3<f32> {
     return clamp(u_frame.display.x * c, vec3<f32>(0.0), vec3<f32>(1.0));
 }
 
+// 1 for shading = "normals": fragments show their normal as a colour instead of being lit.
+override NORMALS_VIEW: u32 = 0u;
+
+// What a fragment with point p and normal n shows: its lit colour, or in the normals view the
+// false colour (n̂ + 1)/2, mid grey for a zero normal (scene::normal_colour).
+fn fragment_colour(material: Material, p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    if NORMALS_VIEW == 1u {
+        let unit = safe_normalize(n);
+        return select(vec3<f32>(0.5), 0.5 * (unit.xyz + vec3<f32>(1.0)), unit.w != 0.0);
+    }
+    return displayed(shade(material, p, n));
+}
+
 // Per-fragment lighting: what gets interpolated (the normal is renormalized by `shade`).
 struct FragmentIn {
     @builtin(position) clip: vec4<f32>,
@@ -112,8 +125,7 @@ fn vs_vertex_lit(vertex: VertexIn) -> ColorIn {
 
 @fragment
 fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
-    let c = shade(u_object.material, in.world_position, in.world_normal);
-    return vec4<f32>(displayed(c), 1.0);
+    return vec4<f32>(fragment_colour(u_object.material, in.world_position, in.world_normal), 1.0);
 }
 
 // The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
@@ -124,8 +136,7 @@ fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
     let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
     let point = to_world_point(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD));
-    let c = shade(u_object.material, point.position, point.normal);
-    return vec4<f32>(displayed(c), 1.0);
+    return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
 }
 
 struct CastOut {
@@ -145,8 +156,8 @@ fn fs_sphere_cast(in: FragmentIn) -> CastOut {
     }
     let point = to_world_point(hit.point);
     let clip = u_frame.clip_from_world * vec4<f32>(point.position, 1.0);
-    let c = shade(u_object.material, point.position, point.normal);
-    return CastOut(vec4<f32>(displayed(c), 1.0), clip.z / clip.w);
+    let c = fragment_colour(u_object.material, point.position, point.normal);
+    return CastOut(vec4<f32>(c, 1.0), clip.z / clip.w);
 }
 
 @fragment

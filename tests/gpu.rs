@@ -529,3 +529,32 @@ fn term_switches_and_exposure_match_on_gpu_and_cpu() {
         compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), what);
     }
 }
+
+#[test]
+fn normals_view_matches_on_gpu_and_cpu_and_shows_n() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let (w, h) = (160, 120);
+    for shape in [Shape::Sphere, Shape::Teapot] {
+        for normals in [NormalMethod::Exact, NormalMethod::Gradient] {
+            let mut scene = one_object_scene(shape, Model::Blinn, ShadingFrequency::Normals);
+            scene.objects[0].normals = normals;
+            let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+            compare_with_cpu(
+                &cpu,
+                &gpu.render(&scene, w, h).expect("GPU render"),
+                &format!("normals view {shape:?} {normals:?}"),
+            );
+        }
+    }
+    // Seen from +z, the sphere's front faces the eye: (n + 1)/2 there is about (0.5, 0.5, 1).
+    let mut scene = one_object_scene(Shape::Sphere, Model::Blinn, ShadingFrequency::Normals);
+    scene.camera.eye = Vec3::new(0.0, 0.0, 4.0);
+    let frame = cpu_render(&scene, w, h, SphereMode::Tessellated);
+    let centre = frame.pixel(w / 2, h / 2);
+    assert!(
+        centre[0].abs_diff(128) <= 3 && centre[1].abs_diff(128) <= 3 && centre[2] >= 252,
+        "{centre:?}"
+    );
+    let right = frame.pixel(w / 2 + 15, h / 2);
+    assert!(right[0] > centre[0] + 20, "x grows to the right: {right:?}");
+}

@@ -146,6 +146,8 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
         ui.label("Shading");
         ui.radio_value(&mut scene.shading, ShadingFrequency::Vertex, "per vertex (Gouraud)");
         ui.radio_value(&mut scene.shading, ShadingFrequency::Fragment, "per fragment");
+        ui.radio_value(&mut scene.shading, ShadingFrequency::Normals, "normals")
+            .on_hover_text("each fragment's normal n as the colour (n + 1)/2: x red, y green, z blue");
     });
     ui.horizontal(|ui| {
         ui.label("Convention");

@@ -231,7 +231,7 @@ fn screen_triangles(
                 surface: mesh.surface.get(i).copied().unwrap_or(Vec3::ZERO),
                 color: match scene.shading {
                     ShadingFrequency::Vertex => scene.displayed(shade(lighting, &object.material, position, normal)),
-                    ShadingFrequency::Fragment => Vec3::ZERO,
+                    ShadingFrequency::Fragment | ShadingFrequency::Normals => Vec3::ZERO,
                 },
             })
             .collect();
@@ -325,6 +325,17 @@ struct Shading<'a> {
     scene: &'a Scene,
 }
 
+impl Shading<'_> {
+    /// What a fragment with point p and normal n shows: its lit colour, or in the normals view
+    /// the false colour (n̂ + 1)/2.
+    fn fragment_colour(&self, material: &Material, p: Vec3, n: Vec3) -> Vec3 {
+        match self.scene.shading {
+            ShadingFrequency::Normals => crate::scene::normal_colour(n),
+            _ => self.scene.displayed(shade(self.lighting, material, p, n)),
+        }
+    }
+}
+
 /// A band of rows of the frame, owned by one thread.
 struct Band<'a> {
     width: u32,
@@ -356,7 +367,7 @@ impl Band<'_> {
             let mut depth = pixel.depth;
             let color = match shading.scene.shading {
                 ShadingFrequency::Vertex => pixel.interpolate(|s| s.color),
-                ShadingFrequency::Fragment => {
+                ShadingFrequency::Fragment | ShadingFrequency::Normals => {
                     let chord = pixel.interpolate(|s| s.position);
                     let (position, normal) = match &exact {
                         Some(surface) => {
@@ -371,9 +382,7 @@ impl Band<'_> {
                         }
                         None => (chord, pixel.interpolate(|s| s.normal)),
                     };
-                    shading
-                        .scene
-                        .displayed(shade(shading.lighting, material, position, normal))
+                    shading.fragment_colour(material, position, normal)
                 }
             };
             self.write(x, y, depth, t.object, color);
@@ -382,7 +391,7 @@ impl Band<'_> {
 
     /// Ray-casts the exact sphere world_from_object · (unit sphere) into this band.
     fn ray_cast_sphere(&mut self, shading: &Shading<'_>, object: u32, world_from_object: &Mat4, material: &Material) {
-        let (view, lighting, scene) = (shading.view, shading.lighting, shading.scene);
+        let view = shading.view;
         let object_from_world = world_from_object.inverse();
         let normal_matrix = object_from_world.transpose();
         for y in self.rows() {
@@ -399,7 +408,7 @@ impl Band<'_> {
                 let position = world_from_object.transform_point3(p_object);
                 let normal = normal_matrix.transform_vector3(p_object);
                 let clip = view.clip(position);
-                let color = scene.displayed(shade(lighting, material, position, normal));
+                let color = shading.fragment_colour(material, position, normal);
                 self.write(x, y, clip.z / clip.w, object, color);
             }
         }

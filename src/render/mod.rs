@@ -12,7 +12,7 @@ use crate::geometry::{
     Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, exact_sphere_point, ray_triangle, sphere, sphere_hull,
     teapot, teapot_chord_sag, teapot_patches,
 };
-use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, ShadingFrequency, Shape, Tessellation};
+use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, Shape, Tessellation};
 use crate::shading::Material;
 
 /// Radius of the sphere around an object's unit-sized shape ([−1, 1]³ for the teapot).
@@ -183,7 +183,7 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
             let pixels = view.projected_radius(object.translate, radius).max(1.0);
             let faceted = object.shape == Shape::Sphere && object.normals == crate::geometry::NormalMethod::Face;
             let (geometric, mut shading) = auto_bands(scene, &scene.material(index), faceted, pixels);
-            if object.normals == NormalMethod::Exact && scene.shading == ShadingFrequency::Fragment {
+            if object.normals == NormalMethod::Exact && scene.shading.per_fragment() {
                 shading = 0;
             }
             match object.shape {
@@ -301,9 +301,7 @@ pub const SPHERE_HULL_BANDS: u32 = 8;
 #[must_use]
 pub fn ray_casts_sphere(scene: &Scene, index: usize) -> bool {
     let object = &scene.objects[index];
-    object.shape == Shape::Sphere
-        && object.normals == NormalMethod::Exact
-        && scene.shading == ShadingFrequency::Fragment
+    object.shape == Shape::Sphere && object.normals == NormalMethod::Exact && scene.shading.per_fragment()
 }
 
 /// One object ready to draw: its world-space mesh and its material.
@@ -351,7 +349,7 @@ impl ExactSurface {
     #[must_use]
     pub fn of(scene: &Scene, index: usize) -> Option<Self> {
         let object = &scene.objects[index];
-        (object.normals == NormalMethod::Exact && scene.shading == ShadingFrequency::Fragment).then(|| {
+        (object.normals == NormalMethod::Exact && scene.shading.per_fragment()).then(|| {
             let world_from_object = object.transform().world_from_object();
             Self {
                 shape: object.shape,

@@ -29,6 +29,23 @@ pub enum ShadingFrequency {
     Fragment,
     /// Per vertex (Gouraud): lit at the vertices, colours interpolated.
     Vertex,
+    /// Per fragment, unlit: the normal each fragment would be shaded with, as the false colour
+    /// (n + 1)/2 (x red, y green, z blue; a zero normal shows mid grey).
+    Normals,
+}
+
+impl ShadingFrequency {
+    /// Whether each fragment finds its own point and normal (lit or shown as colour).
+    #[must_use]
+    pub fn per_fragment(self) -> bool {
+        self != Self::Vertex
+    }
+}
+
+/// The false colour (n̂ + 1)/2 of a normal, mid grey where it has no direction.
+#[must_use]
+pub fn normal_colour(n: Vec3) -> Vec3 {
+    crate::shading::safe_normalize(n).map_or(Vec3::splat(0.5), |n| 0.5 * (n + Vec3::ONE))
 }
 
 /// How v is found: toward the eye, or one constant direction (OpenGL's default).

@@ -434,8 +434,8 @@ impl MeshRenderer {
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
             let surface = match (scene.shading, object.normals, object.shape) {
-                (ShadingFrequency::Fragment, NormalMethod::Exact, Shape::Sphere) => Surface::ExactSphere,
-                (ShadingFrequency::Fragment, NormalMethod::Exact, Shape::Teapot) => Surface::ExactTeapot,
+                (f, NormalMethod::Exact, Shape::Sphere) if f.per_fragment() => Surface::ExactSphere,
+                (f, NormalMethod::Exact, Shape::Teapot) if f.per_fragment() => Surface::ExactTeapot,
                 _ => Surface::Interpolated,
             };
             let specialization = Specialization {
@@ -512,13 +512,23 @@ fn build_pipeline(
     key: &Specialization,
 ) -> wgpu::RenderPipeline {
     let (vs, fs) = match (key.frequency, key.surface) {
-        (ShadingFrequency::Fragment, Surface::Interpolated) => ("vs_fragment_lit", "fs_fragment_lit"),
-        (ShadingFrequency::Fragment, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_cast"),
-        (ShadingFrequency::Fragment, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
         (ShadingFrequency::Vertex, _) => ("vs_vertex_lit", "fs_vertex_lit"),
+        (_, Surface::Interpolated) => ("vs_fragment_lit", "fs_fragment_lit"),
+        (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_cast"),
+        (_, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
     };
     let [model, convention, viewer] = key.flags.map(f64::from);
-    let constants = [("MODEL", model), ("CONVENTION", convention), ("VIEWER", viewer)];
+    let normals_view = if key.frequency == ShadingFrequency::Normals {
+        1.0
+    } else {
+        0.0
+    };
+    let constants = [
+        ("MODEL", model),
+        ("CONVENTION", convention),
+        ("VIEWER", viewer),
+        ("NORMALS_VIEW", normals_view),
+    ];
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..wgpu::PipelineCompilationOptions::default()
