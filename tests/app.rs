@@ -178,6 +178,16 @@ fn clicking_the_view_inspects_the_surface_point() {
         "the point lies on the exact unit sphere, not on a chord: {on_sphere}"
     );
     harness.get_by_label_contains("The lighting model at the clicked point");
+    // The overlay's arrows start where the point projects: back at the click.
+    let app = harness.state();
+    let viewport = app.viewport.as_ref().expect("viewport");
+    let at = viewport
+        .screen_position(&harness.ctx, &app.scene, probe.position)
+        .expect("in front of the eye");
+    assert!(
+        (at - centre).length() < 1.5,
+        "the point projects to {at:?}, clicked at {centre:?}"
+    );
 }
 
 #[test]

@@ -9,6 +9,8 @@ mod viewport;
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use glam::Vec3;
+
 use crate::scene::{self, Scene};
 pub use studies::{CompareWindow, GALLERY, SpeedWindow, explanation, gallery_scene};
 pub use viewport::{Quality, SETTLE, Viewport};
@@ -70,9 +72,17 @@ pub struct ExplorerApp {
     /// The specular lobe plot's light angle and its cached best β.
     pub lobe: LobeView,
     /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
-    inspection: Option<(crate::cli::Probe, Arc<Scene>, String)>,
+    inspection: Option<Inspection>,
     options: Options,
     frames: u64,
+}
+
+/// The inspected point, the scene it was evaluated in, its breakdown and the breakdown as text.
+struct Inspection {
+    probe: crate::cli::Probe,
+    scene: Arc<Scene>,
+    breakdown: crate::shading::Breakdown,
+    text: String,
 }
 
 /// The specular lobe plot's state: its light angle from the normal, and the best-matching β
@@ -243,7 +253,7 @@ impl ExplorerApp {
         let stale = self
             .inspection
             .as_ref()
-            .is_none_or(|(p, scene, _)| *p != probe || !Arc::ptr_eq(scene, &self.drawn));
+            .is_none_or(|i| i.probe != probe || !Arc::ptr_eq(&i.scene, &self.drawn));
         if stale {
             if probe.object >= self.drawn.objects.len() {
                 return;
@@ -253,9 +263,16 @@ impl ExplorerApp {
             let breakdown =
                 crate::shading::evaluate(&self.drawn.lighting(&lights), &material, probe.position, probe.normal);
             let text = crate::cli::to_text(&self.drawn, &lights, &material, &probe, &breakdown);
-            self.inspection = Some((probe, Arc::clone(&self.drawn), text));
+            self.inspection = Some(Inspection {
+                probe,
+                scene: Arc::clone(&self.drawn),
+                breakdown,
+                text,
+            });
         }
-        let Some((_, _, text)) = &self.inspection else { return };
+        let Some(Inspection { text, .. }) = &self.inspection else {
+            return;
+        };
         let mut open = true;
         egui::Window::new("Inspector")
             .open(&mut open)
@@ -267,6 +284,70 @@ impl ExplorerApp {
             });
         if !open {
             viewport.inspected = None;
+        }
+    }
+
+    /// The lecture's central diagram over the view at the inspected point: n, v, and per light
+    /// l, r and h as labelled arrows, projected with the renderer's view so they sit on the
+    /// surface and follow orbit and zoom, with the angles r to v and n to h of the first light.
+    fn vectors_overlay(&self, ctx: &egui::Context) {
+        let (Some(viewport), Some(inspection)) = (self.viewport.as_ref(), self.inspection.as_ref()) else {
+            return;
+        };
+        let Some(rect) = viewport.rect() else { return };
+        let scene = &inspection.scene;
+        let origin = inspection.probe.position;
+        let Some(at) = viewport.screen_position(ctx, scene, origin) else {
+            return;
+        };
+        let length = 0.6
+            * scene
+                .objects
+                .get(inspection.probe.object)
+                .map_or(1.0, |o| o.transform().max_scale());
+        // On the panels' layer, after the view's picture: under every window (the inspector).
+        let painter = ctx.layer_painter(egui::LayerId::background()).with_clip_rect(rect);
+        let arrow = |direction: Option<Vec3>, name: &str, color: egui::Color32| {
+            let Some(tip) = direction.and_then(|d| viewport.screen_position(ctx, scene, origin + length * d)) else {
+                return;
+            };
+            painter.arrow(at, tip - at, egui::Stroke::new(2.0, color));
+            painter.text(
+                tip,
+                egui::Align2::LEFT_BOTTOM,
+                name,
+                egui::FontId::proportional(15.0),
+                color,
+            );
+        };
+        painter.circle_filled(at, 4.0, egui::Color32::WHITE);
+        let lights = &inspection.breakdown.lights;
+        let first = lights.first();
+        arrow(first.and_then(|t| t.n), "n", egui::Color32::WHITE);
+        arrow(first.and_then(|t| t.v), "v", egui::Color32::from_rgb(90, 220, 255));
+        for (k, terms) in lights.iter().enumerate() {
+            let index = if lights.len() > 1 {
+                format!("{k}")
+            } else {
+                String::new()
+            };
+            arrow(terms.l, &format!("l{index}"), egui::Color32::from_rgb(255, 220, 60));
+            arrow(terms.r, &format!("r{index}"), egui::Color32::from_rgb(255, 110, 220));
+            arrow(terms.h, &format!("h{index}"), egui::Color32::from_rgb(110, 240, 110));
+        }
+        if let Some(t) = first {
+            let degrees = |cosine: Option<f32>| cosine.map(|c| c.clamp(-1.0, 1.0).acos().to_degrees());
+            let text = match (degrees(t.v_dot_r), degrees(t.n_dot_h)) {
+                (Some(rv), Some(nh)) => format!("angle(r, v) = {rv:.1}°   angle(n, h) = {nh:.1}°"),
+                _ => "r or h undefined here".to_owned(),
+            };
+            painter.text(
+                at + egui::vec2(10.0, 10.0),
+                egui::Align2::LEFT_TOP,
+                text,
+                egui::FontId::proportional(14.0),
+                egui::Color32::WHITE,
+            );
         }
     }
 }
@@ -293,6 +374,7 @@ impl eframe::App for ExplorerApp {
         });
         let ctx = ui.ctx().clone();
         self.inspector_ui(&ctx);
+        self.vectors_overlay(&ctx);
         self.compare
             .ui(&ctx, &self.scene, self.viewport.as_mut().map(Viewport::offscreen_mut));
         self.speed.ui(&ctx, &self.scene, self.viewport.as_ref());

@@ -546,7 +546,7 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
     );
     ui.horizontal(|ui| {
         ui.checkbox(&mut linked, "match α: β =")
-            .on_hover_text("β follows α at this ratio (4: the halfway angle is half the r–v angle)");
+            .on_hover_text("β follows α at this ratio (4: the halfway angle is half the angle between r and v)");
         let drag = ui.add_enabled(
             linked,
             egui::DragValue::new(&mut ratio)

@@ -91,6 +91,8 @@ pub struct Viewport {
     log: Option<(std::fs::File, Instant)>,
     /// Why the last picture could not be read back, if it could not.
     error: Option<String>,
+    /// Where the view was last laid out, in points.
+    rect: Option<egui::Rect>,
 }
 
 impl Viewport {
@@ -131,6 +133,7 @@ impl Viewport {
             inspected: None,
             log: log.map(|file| (file, Instant::now())),
             error: None,
+            rect: None,
         }
     }
 
@@ -150,6 +153,26 @@ impl Viewport {
     #[must_use]
     pub fn busy(&self) -> bool {
         self.draft.busy() || self.full.busy()
+    }
+
+    /// Where the world point `p` of `scene` lies on screen (points), projected with the view the
+    /// renderer uses at the viewport's size; `None` behind the eye or before the first layout.
+    #[must_use]
+    pub fn screen_position(&self, ctx: &egui::Context, scene: &Scene, p: Vec3) -> Option<egui::Pos2> {
+        let rect = self.rect?;
+        let pixels = rect.size() * ctx.pixels_per_point();
+        let view = crate::render::View::new(scene, pixels.x.max(1.0) as u32, pixels.y.max(1.0) as u32);
+        let clip = view.clip(p);
+        (clip.w > 0.0).then(|| {
+            let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+            rect.min + egui::vec2(0.5 * (x + 1.0) * rect.width(), 0.5 * (1.0 - y) * rect.height())
+        })
+    }
+
+    /// The view's area on screen, once laid out.
+    #[must_use]
+    pub fn rect(&self) -> Option<egui::Rect> {
+        self.rect
     }
 
     /// The offscreen renderer (the comparison window renders its cells with it).
@@ -188,6 +211,7 @@ impl Viewport {
                 .on_hover_text("4x multisampling for the still frame (never while dragging)");
         });
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        self.rect = Some(rect);
         if response.dragged() {
             let delta = response.drag_delta();
             orbit(&mut scene.camera, -0.01 * delta.x, -0.01 * delta.y);
