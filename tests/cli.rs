@@ -392,3 +392,25 @@ fn lobe_chart_writes_the_plot_and_its_numbers() {
         .expect("runs");
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("[0, 89]"));
 }
+
+#[test]
+fn eval_names_the_preset_of_the_object_at_a_pixel() {
+    let out = binary()
+        .args([
+            "eval",
+            "--scene",
+            "scenes/redbook-teapots.toml",
+            "--pixel",
+            "170,60",
+            "--size",
+            "640x480",
+        ])
+        .output()
+        .expect("binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("material of object 0 (emerald)"),
+        "the plate's first teapot is emerald: {text}"
+    );
+}

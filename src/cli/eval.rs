@@ -216,9 +216,14 @@ pub fn to_text(
         "model {:?} ({term}), convention {:?}, viewer {:?}",
         scene.model, scene.convention, scene.viewer
     );
+    let preset = scene
+        .objects
+        .get(args.object)
+        .and_then(|o| o.material.preset.as_deref())
+        .map_or_else(String::new, |name| format!(" ({name})"));
     let _ = writeln!(
         s,
-        "material of object {}: k_a {} k_d {} k_s {} emission {} {exponent}",
+        "material of object {}{preset}: k_a {} k_d {} k_s {} emission {} {exponent}",
         args.object,
         vec(m.ambient),
         vec(m.diffuse),
