@@ -73,9 +73,14 @@ pub struct ExplorerApp {
     pub lobe: LobeView,
     /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
     inspection: Option<Inspection>,
+    /// Counts the inspected points, so each opens its inspector window anew beside it.
+    inspector_placement: u64,
     options: Options,
     frames: u64,
 }
+
+/// Width of the inspector window, in points.
+const INSPECTOR_WIDTH: f32 = 540.0;
 
 /// The inspected point, the scene it was evaluated in, its breakdown and the breakdown as text.
 struct Inspection {
@@ -185,6 +190,7 @@ impl ExplorerApp {
             explanation: String::new(),
             lobe: LobeView::default(),
             inspection: None,
+            inspector_placement: 0,
             options,
             frames: 0,
         }
@@ -269,19 +275,37 @@ impl ExplorerApp {
                 breakdown,
                 text,
             });
+            self.inspector_placement += 1;
         }
+        // Beside the point, never on it: in the half of the view the point is not in. A new
+        // point opens a new window there (the user may drag it afterwards).
+        let beside = viewport
+            .rect()
+            .zip(viewport.screen_position(ctx, &self.drawn, probe.position))
+            .map(|(rect, at)| {
+                let x = if at.x > rect.center().x {
+                    rect.left() + 8.0
+                } else {
+                    rect.right() - INSPECTOR_WIDTH - 24.0
+                };
+                egui::pos2(x.max(rect.left()), rect.top() + 8.0)
+            });
         let Some(Inspection { text, .. }) = &self.inspection else {
             return;
         };
         let mut open = true;
-        egui::Window::new("Inspector")
+        let mut window = egui::Window::new("Inspector")
+            .id(egui::Id::unique(("inspector", self.inspector_placement)))
             .open(&mut open)
-            .default_pos([720.0, 40.0])
-            .default_width(540.0)
-            .show(ctx, |ui| {
-                ui.label("The lighting model at the clicked point (click the view to move it)");
-                ui.monospace(text.as_str());
-            });
+            .default_width(INSPECTOR_WIDTH)
+            .max_height(0.6 * ctx.content_rect().height());
+        if let Some(pos) = beside {
+            window = window.default_pos(pos);
+        }
+        window.show(ctx, |ui| {
+            ui.label("The lighting model at the clicked point (click the view to move it)");
+            egui::ScrollArea::vertical().show(ui, |ui| ui.monospace(text.as_str()));
+        });
         if !open {
             viewport.inspected = None;
         }
