@@ -20,6 +20,8 @@ fn harness() -> Option<Harness<'static, ExplorerApp>> {
     Some(
         Harness::builder()
             .with_size(egui::vec2(1100.0, 900.0))
+            // Each picture a drawing thread finishes asks for one more frame.
+            .with_max_steps(64)
             .wgpu()
             .build_eframe(|cc| {
                 ExplorerApp::new(
@@ -38,7 +40,9 @@ fn harness() -> Option<Harness<'static, ExplorerApp>> {
 fn settle(harness: &mut Harness<'static, ExplorerApp>) {
     let start = std::time::Instant::now();
     loop {
-        harness.run();
+        // One frame at a time: the drawing threads ask for a frame whenever a picture is ready,
+        // so `run` (which fails past its step budget) could see them as a UI that never settles.
+        harness.step();
         let app = harness.state();
         let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
         if !viewport.busy() && viewport.showing(&app.scene) == Some((Quality::Full, true)) {
