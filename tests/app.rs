@@ -231,3 +231,62 @@ fn the_specular_lobe_window_shows_both_models_and_the_best_beta() {
     // The default scene's gold: α = 51.2, β following it at the default ratio 4.
     harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β for this light");
 }
+
+#[test]
+fn dragging_a_light_marker_moves_the_light_in_the_screen_plane() {
+    let Some(mut harness) = harness() else { return };
+    // A light inside the view, above and in front of the objects.
+    harness.state_mut().scene.lights[0].position = Some(glam::Vec3::new(0.5, 0.8, 2.0));
+    settle(&mut harness);
+    let (from, before) = {
+        let app = harness.state();
+        let viewport = app.viewport.as_ref().expect("viewport");
+        let light = app.scene.lights[0]
+            .position
+            .expect("the default light is a point light");
+        let at = viewport
+            .screen_position(&harness.ctx, &app.scene, light)
+            .expect("the light is in front of the eye");
+        (at, light)
+    };
+    let to = from + egui::vec2(-60.0, 40.0);
+    let events = [
+        egui::Event::PointerMoved(from),
+        egui::Event::PointerButton {
+            pos: from,
+            button: egui::PointerButton::Primary,
+            pressed: true,
+            modifiers: egui::Modifiers::NONE,
+        },
+    ];
+    harness.input_mut().events.extend(events);
+    harness.step();
+    for k in 1..=10 {
+        let at = from + (to - from) * (k as f32 / 10.0);
+        harness.input_mut().events.push(egui::Event::PointerMoved(at));
+        harness.step();
+    }
+    harness.input_mut().events.push(egui::Event::PointerButton {
+        pos: to,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.step();
+    let app = harness.state();
+    let moved = app.scene.lights[0].position.expect("still a point light");
+    assert_ne!(moved, before, "the light moved (camera {:?})", app.scene.camera);
+    assert_eq!(
+        app.scene.camera,
+        starting_scene(None, None).0.camera,
+        "the view did not orbit"
+    );
+    let viewport = app.viewport.as_ref().expect("viewport");
+    let at = viewport
+        .screen_position(&harness.ctx, &app.scene, moved)
+        .expect("in front of the eye");
+    assert!(
+        (at - to).length() < 8.0,
+        "the marker followed the pointer to {to:?}: {at:?}"
+    );
+}

@@ -93,7 +93,12 @@ pub struct Viewport {
     error: Option<String>,
     /// Where the view was last laid out, in points.
     rect: Option<egui::Rect>,
+    /// The point light being dragged, if a drag began on its marker.
+    dragged_light: Option<usize>,
 }
+
+/// Radius of a point light's marker, in points.
+const LIGHT_MARKER_RADIUS: f32 = 7.0;
 
 impl Viewport {
     /// Builds the renderers: one on eframe's device, and two drawing threads each with a device
@@ -134,6 +139,7 @@ impl Viewport {
             log: log.map(|file| (file, Instant::now())),
             error: None,
             rect: None,
+            dragged_light: None,
         }
     }
 
@@ -212,9 +218,22 @@ impl Viewport {
         });
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
         self.rect = Some(rect);
+        if response.drag_started() {
+            self.dragged_light = ui
+                .input(|i| i.pointer.press_origin())
+                .and_then(|at| self.light_under(ui.ctx(), drawn, at));
+        }
         if response.dragged() {
-            let delta = response.drag_delta();
-            orbit(&mut scene.camera, -0.01 * delta.x, -0.01 * delta.y);
+            match (self.dragged_light, response.interact_pointer_pos()) {
+                (Some(k), Some(at)) => self.move_light(ui.ctx(), scene, drawn, k, at),
+                _ => {
+                    let delta = response.drag_delta();
+                    orbit(&mut scene.camera, -0.01 * delta.x, -0.01 * delta.y);
+                }
+            }
+        }
+        if response.drag_stopped() {
+            self.dragged_light = None;
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -245,6 +264,68 @@ impl Viewport {
         if let Some(texture) = &self.texture {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
             ui.painter().image(texture.id(), rect, uv, egui::Color32::WHITE);
+        }
+        self.light_markers(ui, drawn, rect);
+    }
+
+    /// A marker at every point light in view, labelled with its index (drag one to move it).
+    fn light_markers(&self, ui: &egui::Ui, scene: &Scene, rect: egui::Rect) {
+        let painter = ui.painter().with_clip_rect(rect);
+        for (k, light) in scene.lights.iter().enumerate() {
+            let Some(at) = light.position.and_then(|p| self.screen_position(ui.ctx(), scene, p)) else {
+                continue;
+            };
+            let color = egui::Color32::from_rgb(255, 220, 60);
+            painter.circle(
+                at,
+                LIGHT_MARKER_RADIUS,
+                color.gamma_multiply(0.4),
+                egui::Stroke::new(2.0, color),
+            );
+            painter.text(
+                at + egui::vec2(LIGHT_MARKER_RADIUS + 2.0, 0.0),
+                egui::Align2::LEFT_CENTER,
+                format!("light {k}"),
+                egui::FontId::proportional(13.0),
+                color,
+            );
+        }
+    }
+
+    /// The point light whose marker lies under `at` (points), if any.
+    fn light_under(&self, ctx: &egui::Context, scene: &Scene, at: egui::Pos2) -> Option<usize> {
+        scene.lights.iter().position(|light| {
+            light
+                .position
+                .and_then(|p| self.screen_position(ctx, scene, p))
+                .is_some_and(|marker| (marker - at).length() <= LIGHT_MARKER_RADIUS + 4.0)
+        })
+    }
+
+    /// Moves point light `k` of `scene` under the pointer at `at`, in the screen plane at its
+    /// depth (as `drawn` sees it).
+    fn move_light(&self, ctx: &egui::Context, scene: &mut Scene, drawn: &Scene, k: usize, at: egui::Pos2) {
+        let (Some(rect), Some(position)) = (self.rect, drawn.lights.get(k).and_then(|l| l.position)) else {
+            return;
+        };
+        let pixels = rect.size() * ctx.pixels_per_point();
+        let view = crate::render::View::new(drawn, pixels.x.max(1.0) as u32, pixels.y.max(1.0) as u32);
+        let clip = view.clip(position);
+        if clip.w <= 0.0 {
+            return;
+        }
+        let local = at - rect.min;
+        let ndc = Vec3::new(
+            2.0 * local.x / rect.width() - 1.0,
+            1.0 - 2.0 * local.y / rect.height(),
+            clip.z / clip.w,
+        );
+        let moved = view.world_from_clip.project_point3(ndc);
+        if let Some(light) = scene.lights.get_mut(k)
+            && moved.is_finite()
+        {
+            let limit = Vec3::splat(crate::scene::MAX_COORDINATE);
+            light.position = Some(moved.clamp(-limit, limit));
         }
     }
 

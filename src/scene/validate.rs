@@ -19,7 +19,7 @@ const MAX_EXPONENT: f32 = 10_000.0;
 /// Largest attenuation coefficient.
 const MAX_ATTENUATION_COEFFICIENT: f32 = 1.0e6;
 /// Largest coordinate of a position.
-const MAX_COORDINATE: f32 = 1.0e5;
+pub const MAX_COORDINATE: f32 = 1.0e5;
 
 /// A bad value: where it is (`objects[1].material.shininess`) and what is allowed.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
