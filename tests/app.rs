@@ -182,6 +182,10 @@ fn clicking_the_view_inspects_the_surface_point() {
         "the point lies on the exact unit sphere, not on a chord: {on_sphere}"
     );
     harness.get_by_label_contains("The lighting model at the clicked point");
+    // The table: the equation per channel with its numbers, and the 8-bit result.
+    harness.get_by_label_contains("object 0 (gold), Blinn model, Lecture convention");
+    harness.get_by_label_contains("  R: ");
+    harness.get_by_label_contains("-> 8-bit (");
     // The overlay's arrows start where the point projects: back at the click.
     let app = harness.state();
     let viewport = app.viewport.as_ref().expect("viewport");

@@ -2,6 +2,7 @@
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
 mod drawer;
+mod inspector;
 mod panel;
 mod studies;
 mod viewport;
@@ -87,7 +88,10 @@ struct Inspection {
     probe: crate::cli::Probe,
     scene: Arc<Scene>,
     breakdown: crate::shading::Breakdown,
+    /// The breakdown at full precision, as `eval` prints it.
     text: String,
+    /// The readable table (see `inspector::table`).
+    table: Vec<String>,
 }
 
 /// The specular lobe plot's state: its light angle from the normal, and the best-matching β
@@ -269,11 +273,31 @@ impl ExplorerApp {
             let breakdown =
                 crate::shading::evaluate(&self.drawn.lighting(&lights), &material, probe.position, probe.normal);
             let text = crate::cli::to_text(&self.drawn, &lights, &material, &probe, &breakdown);
+            let mut table = inspector::table(
+                &lights,
+                &material,
+                self.drawn.lit_global_ambient(),
+                self.drawn.model,
+                self.drawn.convention,
+                &breakdown,
+            );
+            let preset = self.drawn.objects[probe.object].material.preset.as_deref();
+            table.insert(
+                0,
+                format!(
+                    "object {} ({}), {:?} model, {:?} convention",
+                    probe.object,
+                    preset.unwrap_or(scene::DEFAULT_PRESET),
+                    self.drawn.model,
+                    self.drawn.convention
+                ),
+            );
             self.inspection = Some(Inspection {
                 probe,
                 scene: Arc::clone(&self.drawn),
                 breakdown,
                 text,
+                table,
             });
             self.inspector_placement += 1;
         }
@@ -290,7 +314,7 @@ impl ExplorerApp {
                 };
                 egui::pos2(x.max(rect.left()), rect.top() + 8.0)
             });
-        let Some(Inspection { text, .. }) = &self.inspection else {
+        let Some(Inspection { text, table, .. }) = &self.inspection else {
             return;
         };
         let mut open = true;
@@ -304,7 +328,12 @@ impl ExplorerApp {
         }
         window.show(ctx, |ui| {
             ui.label("The lighting model at the clicked point (click the view to move it)");
-            egui::ScrollArea::vertical().show(ui, |ui| ui.monospace(text.as_str()));
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                for line in table {
+                    ui.monospace(line.as_str());
+                }
+                ui.collapsing("full precision (as eval prints it)", |ui| ui.monospace(text.as_str()));
+            });
         });
         if !open {
             viewport.inspected = None;

@@ -1,0 +1,218 @@
+//! The inspector's table: per light and channel the lecture's equation with the numbers the
+//! core used substituted, the 8-bit result, and which case of the stability contract applied.
+//! Formatting only: every number comes from the scene, the material and the core's breakdown.
+
+use glam::Vec3;
+
+use crate::shading::{Breakdown, Convention, Light, LightKind, LightTerms, Material, Model};
+
+/// A value with 4 significant digits at most, without trailing zeros (0.04, 0.7416, 51.2).
+fn short(x: f32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let text = format!("{x:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        text
+    }
+}
+
+/// Which case of the stability contract (src/shading/mod.rs) decided this light's terms.
+fn contract_case(terms: &LightTerms, material: &Material, model: Model) -> Option<&'static str> {
+    let exponent = match model {
+        Model::Phong => material.shininess,
+        Model::Blinn => material.halfway_exponent,
+    };
+    if terms.n.is_none() {
+        Some("zero-length normal: ambient only")
+    } else if terms.l.is_none() {
+        Some("the light sits on the point: ambient only")
+    } else if terms.v.is_none() {
+        Some("the eye sits on the point: ambient only")
+    } else if terms.n_dot_l.is_some_and(|c| c <= 0.0) {
+        Some("light behind the surface (l·n <= 0): no diffuse, no specular")
+    } else if model == Model::Blinn && terms.h.is_none() {
+        Some("l = -v: h undefined, n·h taken as 0")
+    } else if exponent == 0.0 {
+        Some("exponent 0: 0^0 = 1, full specular wherever lit")
+    } else {
+        None
+    }
+}
+
+/// The lines of the table for one light: a heading, then per channel the equation with its
+/// numbers and the light's contribution.
+fn light_lines(
+    k: usize,
+    light: &Light,
+    terms: &LightTerms,
+    material: &Material,
+    model: Model,
+    convention: Convention,
+) -> Vec<String> {
+    let kind = match light.kind {
+        LightKind::Point(p) => format!("point light at ({}, {}, {})", short(p.x), short(p.y), short(p.z)),
+        LightKind::Directional(d) => format!(
+            "directional light toward ({}, {}, {})",
+            short(d.x),
+            short(d.y),
+            short(d.z)
+        ),
+    };
+    let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
+    let (lobe, cosine, exponent) = match model {
+        Model::Phong => ("(v·r)^α", terms.v_dot_r, material.shininess),
+        Model::Blinn => ("(n·h)^β", terms.n_dot_h, material.halfway_exponent),
+    };
+    let ambient_factor = match convention {
+        Convention::OpenGl => "f(d) k_a I_a",
+        Convention::Lecture => "k_a I_a",
+    };
+    let mut lines = vec![
+        format!(
+            "light {k}: {kind}; f(d) = {}, l·n = {}, {} = {}",
+            short(terms.attenuation),
+            dot(terms.n_dot_l),
+            if model == Model::Phong { "v·r" } else { "n·h" },
+            dot(cosine)
+        ),
+        format!("  I = {ambient_factor} + f(d) (k_d I_d max(l·n, 0) + k_s I_s max{lobe})"),
+    ];
+    if let Some(case) = contract_case(terms, material, model) {
+        lines.push(format!("  contract: {case}"));
+    }
+    let lit = terms.n_dot_l.is_some_and(|c| c > 0.0);
+    for (c, name) in ["R", "G", "B"].iter().enumerate() {
+        let (ka, kd, ks) = (material.ambient[c], material.diffuse[c], material.specular[c]);
+        let (ia, id, is) = (light.ambient[c], light.diffuse[c], light.specular[c]);
+        let diffuse_part = if lit {
+            format!("{}·{}·{}", short(kd), short(id), dot(terms.n_dot_l))
+        } else {
+            "0".to_owned()
+        };
+        let specular_part = if lit {
+            format!(
+                "{}·{}·{}^{}",
+                short(ks),
+                short(is),
+                dot(cosine.map(|c| c.max(0.0))),
+                short(exponent)
+            )
+        } else {
+            "0".to_owned()
+        };
+        lines.push(format!(
+            "  {name}: {}·{} + {}·({diffuse_part} + {specular_part}) = {} + {} + {} = {}",
+            short(ka),
+            short(ia),
+            short(terms.attenuation),
+            short(terms.ambient[c]),
+            short(terms.diffuse[c]),
+            short(terms.specular[c]),
+            short(terms.ambient[c] + terms.diffuse[c] + terms.specular[c])
+        ));
+    }
+    lines
+}
+
+/// The whole table: emission and global ambient, every light, and the sum with its 8-bit colour.
+#[must_use]
+pub fn table(
+    lights: &[Light],
+    material: &Material,
+    global_ambient: Vec3,
+    model: Model,
+    convention: Convention,
+    breakdown: &Breakdown,
+) -> Vec<String> {
+    let mut lines = Vec::new();
+    let unlit = material.emission + material.ambient * global_ambient;
+    let rgb = |v: Vec3| format!("({}, {}, {})", short(v.x), short(v.y), short(v.z));
+    lines.push(format!("e + k_a A = {}", rgb(unlit)));
+    for (k, (light, terms)) in lights.iter().zip(&breakdown.lights).enumerate() {
+        lines.extend(light_lines(k, light, terms, material, model, convention));
+    }
+    let [r, g, b, _] = crate::render::to_rgba8(breakdown.color);
+    lines.push(format!(
+        "I = {} -> clamped {} -> 8-bit ({r}, {g}, {b})",
+        rgb(breakdown.unclamped),
+        rgb(breakdown.color)
+    ));
+    lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{short, table};
+    use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer, evaluate};
+    use glam::Vec3;
+
+    /// The table for one directional light toward `toward`, the eye along +z, the normal +z.
+    fn table_for(toward: Vec3, model: Model, shininess: f32) -> Vec<String> {
+        let lights = [Light {
+            kind: LightKind::Directional(toward),
+            ambient: Vec3::splat(0.2),
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            attenuation: Vec3::X,
+        }];
+        let lighting = Lighting {
+            model,
+            convention: Convention::Lecture,
+            viewer: Viewer::Infinite(Vec3::Z),
+            global_ambient: Vec3::ZERO,
+            lights: &lights,
+        };
+        let material = Material {
+            ambient: Vec3::splat(0.1),
+            diffuse: Vec3::splat(0.5),
+            specular: Vec3::splat(0.8),
+            emission: Vec3::ZERO,
+            shininess,
+            halfway_exponent: 4.0 * shininess,
+        };
+        let breakdown = evaluate(&lighting, &material, Vec3::ZERO, Vec3::Z);
+        table(&lights, &material, Vec3::ZERO, model, Convention::Lecture, &breakdown)
+    }
+
+    #[test]
+    fn the_table_substitutes_the_numbers_and_names_the_contract_case() {
+        let lit = table_for(Vec3::new(0.0, 1.0, 1.0), Model::Phong, 2.0);
+        // l·n = v·r = cos 45°: I_R = 0.1·0.2 + 1·(0.5·1·0.7071 + 0.8·1·0.7071^2).
+        assert!(
+            lit.iter()
+                .any(|l| l.contains("R: 0.1·0.2 + 1·(0.5·1·0.7071 + 0.8·1·0.7071^2) = 0.02 + 0.3536 + 0.4 = 0.7736")),
+            "{lit:#?}"
+        );
+        assert!(lit.iter().all(|l| !l.contains("contract")), "no special case: {lit:#?}");
+        assert!(
+            lit.last().is_some_and(|l| l.ends_with("8-bit (197, 197, 197)")),
+            "{lit:#?}"
+        );
+        let behind = table_for(-Vec3::Z, Model::Phong, 2.0);
+        assert!(
+            behind.iter().any(|l| l.contains("light behind the surface")),
+            "{behind:#?}"
+        );
+        let opposite = table_for(-Vec3::Z, Model::Blinn, 2.0);
+        assert!(
+            opposite.iter().any(|l| l.contains("light behind")),
+            "l = -v is also behind here: {opposite:#?}"
+        );
+        let flat = table_for(Vec3::new(0.0, 1.0, 1.0), Model::Phong, 0.0);
+        assert!(flat.iter().any(|l| l.contains("0^0 = 1")), "{flat:#?}");
+    }
+
+    #[test]
+    fn values_keep_four_significant_digits() {
+        assert_eq!(short(0.741_352), "0.7414");
+        assert_eq!(short(0.04), "0.04");
+        assert_eq!(short(51.2), "51.2");
+        assert_eq!(short(1.0), "1");
+        assert_eq!(short(1234.567), "1235");
+        assert_eq!(short(0.0), "0");
+    }
+}
