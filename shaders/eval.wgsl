@@ -24,28 +24,6 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
 // Prefixed with surface.wgsl too, so it runs the same functions as fs_fragment_exact.
 @group(0) @binding(5) var<storage, read> s_patches: array<vec4<f32>>;
 
-// The control net of patch `patch_index` (written out: a loop filled it through scratch memory).
-fn load_net(patch_index: u32) -> ControlNet {
-    let first = patch_index * 16u;
-    return ControlNet(
-        s_patches[first + 0u].xyz,
-        s_patches[first + 1u].xyz,
-        s_patches[first + 2u].xyz,
-        s_patches[first + 3u].xyz,
-        s_patches[first + 4u].xyz,
-        s_patches[first + 5u].xyz,
-        s_patches[first + 6u].xyz,
-        s_patches[first + 7u].xyz,
-        s_patches[first + 8u].xyz,
-        s_patches[first + 9u].xyz,
-        s_patches[first + 10u].xyz,
-        s_patches[first + 11u].xyz,
-        s_patches[first + 12u].xyz,
-        s_patches[first + 13u].xyz,
-        s_patches[first + 14u].xyz,
-        s_patches[first + 15u].xyz,
-    );
-}
 // Three vec4 per case: o (xyz; w: patch index, or −1 for the unit sphere), d (xyz), seed (xy).
 @group(0) @binding(6) var<storage, read> s_cases: array<vec4<f32>>;
 // Two vec4 per case: the point (w = 0 where the ray misses the sphere) and its normal.

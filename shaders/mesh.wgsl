@@ -23,28 +23,6 @@ const TEAPOT_OUTWARD: f32 = 1.0;
 // The teapot's 32 patches, 16 control points each (object space, row-major).
 @group(0) @binding(3) var<storage, read> s_patches: array<vec4<f32>>;
 
-// The control net of patch `patch_index` (written out: a loop filled it through scratch memory).
-fn load_net(patch_index: u32) -> ControlNet {
-    let first = patch_index * 16u;
-    return ControlNet(
-        s_patches[first + 0u].xyz,
-        s_patches[first + 1u].xyz,
-        s_patches[first + 2u].xyz,
-        s_patches[first + 3u].xyz,
-        s_patches[first + 4u].xyz,
-        s_patches[first + 5u].xyz,
-        s_patches[first + 6u].xyz,
-        s_patches[first + 7u].xyz,
-        s_patches[first + 8u].xyz,
-        s_patches[first + 9u].xyz,
-        s_patches[first + 10u].xyz,
-        s_patches[first + 11u].xyz,
-        s_patches[first + 12u].xyz,
-        s_patches[first + 13u].xyz,
-        s_patches[first + 14u].xyz,
-        s_patches[first + 15u].xyz,
-    );
-}
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

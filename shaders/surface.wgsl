@@ -2,12 +2,36 @@
 // bicubic patches with their partials and limit normal, ray/patch Newton steps and ray/sphere,
 // and the exact point a fragment shades. Same names, same order of operations; the compute
 // parity test in tests/gpu.rs holds them to the Rust functions. A patch is evaluated from its
-// ControlNet, loaded once per fragment (load_net, defined by the module that includes this
-// file): every Newton step then reads registers, not the storage buffer, which lavapipe reads
-// lane by lane when the index varies per fragment.
+// ControlNet, loaded once per fragment by load_net from s_patches (16 control points per patch,
+// row-major, xyz; every module that includes this file declares it): every Newton step then
+// reads registers, not the storage buffer, which lavapipe reads lane by lane when the index
+// varies per fragment.
 
 // The 16 control points of a patch, row-major: row i goes with v, column j with u.
 alias ControlNet = array<vec3<f32>, 16>;
+
+// The control net of patch `patch_index` (written out: a loop filled it through scratch memory).
+fn load_net(patch_index: u32) -> ControlNet {
+    let first = patch_index * 16u;
+    return ControlNet(
+        s_patches[first + 0u].xyz,
+        s_patches[first + 1u].xyz,
+        s_patches[first + 2u].xyz,
+        s_patches[first + 3u].xyz,
+        s_patches[first + 4u].xyz,
+        s_patches[first + 5u].xyz,
+        s_patches[first + 6u].xyz,
+        s_patches[first + 7u].xyz,
+        s_patches[first + 8u].xyz,
+        s_patches[first + 9u].xyz,
+        s_patches[first + 10u].xyz,
+        s_patches[first + 11u].xyz,
+        s_patches[first + 12u].xyz,
+        s_patches[first + 13u].xyz,
+        s_patches[first + 14u].xyz,
+        s_patches[first + 15u].xyz,
+    );
+}
 
 struct SurfaceDerivatives {
     p: vec3<f32>,
@@ -57,6 +81,16 @@ fn weighted(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, w: vec4<
     return w.x * c0 + w.y * c1 + w.z * c2 + w.w * c3;
 }
 
+// Each row of the net weighted by w (w.x c0 + w.y c1 + w.z c2 + w.w c3), one column per row.
+fn rows_weighted(net: ControlNet, w: vec4<f32>) -> mat4x3<f32> {
+    return mat4x3<f32>(
+        weighted(net[0], net[1], net[2], net[3], w),
+        weighted(net[4], net[5], net[6], net[7], w),
+        weighted(net[8], net[9], net[10], net[11], w),
+        weighted(net[12], net[13], net[14], net[15], w),
+    );
+}
+
 // p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v of the patch at (u, v) (BicubicPatch::evaluate). The rows are
 // written out, not looped over: an array indexed by a loop counter went to scratch memory on
 // lavapipe (exact frames 8 % slower).
@@ -65,18 +99,8 @@ fn evaluate_patch(net: ControlNet, u: f32, v: f32) -> SurfaceDerivatives {
     let du = bernstein_derivative(u);
     let bv = bernstein(v);
     let dv = bernstein_derivative(v);
-    let along_u = mat4x3<f32>(
-        weighted(net[0], net[1], net[2], net[3], du),
-        weighted(net[4], net[5], net[6], net[7], du),
-        weighted(net[8], net[9], net[10], net[11], du),
-        weighted(net[12], net[13], net[14], net[15], du),
-    );
-    let across = mat4x3<f32>(
-        weighted(net[0], net[1], net[2], net[3], bu),
-        weighted(net[4], net[5], net[6], net[7], bu),
-        weighted(net[8], net[9], net[10], net[11], bu),
-        weighted(net[12], net[13], net[14], net[15], bu),
-    );
+    let along_u = rows_weighted(net, du);
+    let across = rows_weighted(net, bu);
     let rows = mat4x3<f32>(
         de_casteljau(net[0], net[1], net[2], net[3], u),
         de_casteljau(net[4], net[5], net[6], net[7], u),
@@ -98,18 +122,8 @@ fn evaluate_partials(net: ControlNet, u: f32, v: f32) -> mat3x3<f32> {
     let du = bernstein_derivative(u);
     let bv = bernstein(v);
     let dv = bernstein_derivative(v);
-    let along_u = mat4x3<f32>(
-        weighted(net[0], net[1], net[2], net[3], du),
-        weighted(net[4], net[5], net[6], net[7], du),
-        weighted(net[8], net[9], net[10], net[11], du),
-        weighted(net[12], net[13], net[14], net[15], du),
-    );
-    let across = mat4x3<f32>(
-        weighted(net[0], net[1], net[2], net[3], bu),
-        weighted(net[4], net[5], net[6], net[7], bu),
-        weighted(net[8], net[9], net[10], net[11], bu),
-        weighted(net[12], net[13], net[14], net[15], bu),
-    );
+    let along_u = rows_weighted(net, du);
+    let across = rows_weighted(net, bu);
     return mat3x3<f32>(
         weighted(across[0], across[1], across[2], across[3], bv),
         weighted(along_u[0], along_u[1], along_u[2], along_u[3], bv),

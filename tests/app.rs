@@ -189,9 +189,7 @@ fn clicking_the_view_inspects_the_surface_point() {
     // The overlay's arrows start where the point projects: back at the click.
     let app = harness.state();
     let viewport = app.viewport.as_ref().expect("viewport");
-    let at = viewport
-        .screen_position(&harness.ctx, &app.scene, probe.position)
-        .expect("in front of the eye");
+    let at = viewport.screen_position(probe.position).expect("in front of the eye");
     assert!(
         (at - centre).length() < 1.5,
         "the point projects to {at:?}, clicked at {centre:?}"
@@ -249,7 +247,7 @@ fn dragging_a_light_marker_moves_the_light_in_the_screen_plane() {
             .position
             .expect("the default light is a point light");
         let at = viewport
-            .screen_position(&harness.ctx, &app.scene, light)
+            .screen_position(light)
             .expect("the light is in front of the eye");
         (at, light)
     };
@@ -286,9 +284,7 @@ fn dragging_a_light_marker_moves_the_light_in_the_screen_plane() {
         "the view did not orbit"
     );
     let viewport = app.viewport.as_ref().expect("viewport");
-    let at = viewport
-        .screen_position(&harness.ctx, &app.scene, moved)
-        .expect("in front of the eye");
+    let at = viewport.screen_position(moved).expect("in front of the eye");
     assert!(
         (at - to).length() < 8.0,
         "the marker followed the pointer to {to:?}: {at:?}"

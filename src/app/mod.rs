@@ -305,7 +305,7 @@ impl ExplorerApp {
         // point opens a new window there (the user may drag it afterwards).
         let beside = viewport
             .rect()
-            .zip(viewport.screen_position(ctx, &self.drawn, probe.position))
+            .zip(viewport.screen_position(probe.position))
             .map(|(rect, at)| {
                 let x = if at.x > rect.center().x {
                     rect.left() + 8.0
@@ -350,7 +350,7 @@ impl ExplorerApp {
         let Some(rect) = viewport.rect() else { return };
         let scene = &inspection.scene;
         let origin = inspection.probe.position;
-        let Some(at) = viewport.screen_position(ctx, scene, origin) else {
+        let Some(at) = viewport.screen_position(origin) else {
             return;
         };
         let length = 0.6
@@ -361,7 +361,7 @@ impl ExplorerApp {
         // On the panels' layer, after the view's picture: under every window (the inspector).
         let painter = ctx.layer_painter(egui::LayerId::background()).with_clip_rect(rect);
         let arrow = |direction: Option<Vec3>, name: &str, color: egui::Color32| {
-            let Some(tip) = direction.and_then(|d| viewport.screen_position(ctx, scene, origin + length * d)) else {
+            let Some(tip) = direction.and_then(|d| viewport.screen_position(origin + length * d)) else {
                 return;
             };
             painter.arrow(at, tip - at, egui::Stroke::new(2.0, color));

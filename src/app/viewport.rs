@@ -93,6 +93,8 @@ pub struct Viewport {
     error: Option<String>,
     /// Where the view was last laid out, in points.
     rect: Option<egui::Rect>,
+    /// The renderer's view of the scene on show at that size, made once per frame.
+    view: Option<crate::render::View>,
     /// The point light being dragged, if a drag began on its marker.
     dragged_light: Option<usize>,
 }
@@ -139,6 +141,7 @@ impl Viewport {
             log: log.map(|file| (file, Instant::now())),
             error: None,
             rect: None,
+            view: None,
             dragged_light: None,
         }
     }
@@ -161,13 +164,12 @@ impl Viewport {
         self.draft.busy() || self.full.busy()
     }
 
-    /// Where the world point `p` of `scene` lies on screen (points), projected with the view the
-    /// renderer uses at the viewport's size; `None` behind the eye or before the first layout.
+    /// Where the world point `p` lies on screen (points), projected with the view the renderer
+    /// uses for the scene on show at the viewport's size; `None` behind the eye or before the
+    /// first layout.
     #[must_use]
-    pub fn screen_position(&self, ctx: &egui::Context, scene: &Scene, p: Vec3) -> Option<egui::Pos2> {
-        let rect = self.rect?;
-        let pixels = rect.size() * ctx.pixels_per_point();
-        let view = crate::render::View::new(scene, pixels.x.max(1.0) as u32, pixels.y.max(1.0) as u32);
+    pub fn screen_position(&self, p: Vec3) -> Option<egui::Pos2> {
+        let (rect, view) = (self.rect?, self.view.as_ref()?);
         let clip = view.clip(p);
         (clip.w > 0.0).then(|| {
             let (x, y) = (clip.x / clip.w, clip.y / clip.w);
@@ -217,15 +219,22 @@ impl Viewport {
                 .on_hover_text("4x multisampling for the still frame (never while dragging)");
         });
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let pixels = rect.size() * ui.ctx().pixels_per_point();
         self.rect = Some(rect);
+        let view = self.view.insert(crate::render::View::new(
+            drawn,
+            pixels.x.max(1.0) as u32,
+            pixels.y.max(1.0) as u32,
+        ));
+        let view = *view;
         if response.drag_started() {
             self.dragged_light = ui
                 .input(|i| i.pointer.press_origin())
-                .and_then(|at| self.light_under(ui.ctx(), drawn, at));
+                .and_then(|at| self.light_under(drawn, at));
         }
         if response.dragged() {
             match (self.dragged_light, response.interact_pointer_pos()) {
-                (Some(k), Some(at)) => self.move_light(ui.ctx(), scene, drawn, k, at),
+                (Some(k), Some(at)) => self.move_light(scene, drawn, k, at),
                 _ => {
                     let delta = response.drag_delta();
                     orbit(&mut scene.camera, -0.01 * delta.x, -0.01 * delta.y);
@@ -241,12 +250,10 @@ impl Viewport {
                 zoom(&mut scene.camera, (-0.002 * scroll).exp());
             }
         }
-        let pixels = rect.size() * ui.ctx().pixels_per_point();
         if response.clicked()
             && let Some(at) = response.interact_pointer_pos()
         {
             let local = (at - rect.min) * ui.ctx().pixels_per_point();
-            let view = crate::render::View::new(drawn, pixels.x.max(1.0) as u32, pixels.y.max(1.0) as u32);
             self.inspected = crate::render::pick(drawn, &view, local.x, local.y).map(|(object, position, normal)| {
                 crate::cli::Probe {
                     position,
@@ -272,7 +279,7 @@ impl Viewport {
     fn light_markers(&self, ui: &egui::Ui, scene: &Scene, rect: egui::Rect) {
         let painter = ui.painter().with_clip_rect(rect);
         for (k, light) in scene.lights.iter().enumerate() {
-            let Some(at) = light.position.and_then(|p| self.screen_position(ui.ctx(), scene, p)) else {
+            let Some(at) = light.position.and_then(|p| self.screen_position(p)) else {
                 continue;
             };
             let color = egui::Color32::from_rgb(255, 220, 60);
@@ -293,23 +300,25 @@ impl Viewport {
     }
 
     /// The point light whose marker lies under `at` (points), if any.
-    fn light_under(&self, ctx: &egui::Context, scene: &Scene, at: egui::Pos2) -> Option<usize> {
+    fn light_under(&self, scene: &Scene, at: egui::Pos2) -> Option<usize> {
         scene.lights.iter().position(|light| {
             light
                 .position
-                .and_then(|p| self.screen_position(ctx, scene, p))
+                .and_then(|p| self.screen_position(p))
                 .is_some_and(|marker| (marker - at).length() <= LIGHT_MARKER_RADIUS + 4.0)
         })
     }
 
     /// Moves point light `k` of `scene` under the pointer at `at`, in the screen plane at its
     /// depth (as `drawn` sees it).
-    fn move_light(&self, ctx: &egui::Context, scene: &mut Scene, drawn: &Scene, k: usize, at: egui::Pos2) {
-        let (Some(rect), Some(position)) = (self.rect, drawn.lights.get(k).and_then(|l| l.position)) else {
+    fn move_light(&self, scene: &mut Scene, drawn: &Scene, k: usize, at: egui::Pos2) {
+        let (Some(rect), Some(view), Some(position)) = (
+            self.rect,
+            self.view.as_ref(),
+            drawn.lights.get(k).and_then(|l| l.position),
+        ) else {
             return;
         };
-        let pixels = rect.size() * ctx.pixels_per_point();
-        let view = crate::render::View::new(drawn, pixels.x.max(1.0) as u32, pixels.y.max(1.0) as u32);
         let clip = view.clip(position);
         if clip.w <= 0.0 {
             return;
