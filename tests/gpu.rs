@@ -558,3 +558,31 @@ fn normals_view_matches_on_gpu_and_cpu_and_shows_n() {
     let right = frame.pixel(w / 2 + 15, h / 2);
     assert!(right[0] > centre[0] + 20, "x grows to the right: {right:?}");
 }
+
+#[test]
+fn plane_and_teapot_facet_normals_match_on_gpu_and_cpu() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let (w, h) = (160, 120);
+    let plane = scene::load(std::path::Path::new("scenes/plane.toml")).expect("shipped plane scene loads");
+    for model in [Model::Phong, Model::Blinn] {
+        for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
+            let scene = Scene {
+                model,
+                shading,
+                ..plane.clone()
+            };
+            let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+            let what = format!("plane {model:?} {shading:?}");
+            compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), &what);
+        }
+    }
+    for normals in [NormalMethod::Averaged, NormalMethod::Face] {
+        for shading in [ShadingFrequency::Vertex, ShadingFrequency::Fragment] {
+            let mut scene = one_object_scene(Shape::Teapot, Model::Blinn, shading);
+            scene.objects[0].normals = normals;
+            let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+            let what = format!("teapot {normals:?} {shading:?}");
+            compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), &what);
+        }
+    }
+}

@@ -80,7 +80,7 @@ pub fn configure(scene: &Scene, method: Method, level: Option<u32>) -> Scene {
     s.shading = method.shading;
     for object in &mut s.objects {
         object.tessellation = level.map_or(Tessellation::Auto, |l| Tessellation::Level(i64::from(l)));
-        if object.shape == Shape::Sphere || matches!(method.normals, NormalMethod::Exact | NormalMethod::Gradient) {
+        if object.shape.normal_methods().contains(&method.normals) {
             object.normals = method.normals;
         }
     }

@@ -399,40 +399,44 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         ui.radio_value(&mut object.shape, Shape::Sphere, "sphere");
         ui.radio_value(&mut object.shape, Shape::Teapot, "teapot");
+        ui.radio_value(&mut object.shape, Shape::Plane, "plane");
     });
     tessellation_ui(ui, object);
-    let methods: &[(NormalMethod, &str)] = match object.shape {
-        Shape::Sphere => &[
-            (NormalMethod::Exact, "exact (ray/sphere per fragment)"),
-            (NormalMethod::Gradient, "gradient n = p, interpolated"),
-            (NormalMethod::Parametric, "parametric ∂p/∂u × ∂p/∂v"),
-            (NormalMethod::Averaged, "averaged faces"),
-            (NormalMethod::Face, "face (flat)"),
-        ],
-        Shape::Teapot => &[
-            (NormalMethod::Exact, "exact (ray/patch per fragment)"),
-            (NormalMethod::Gradient, "patch partials, interpolated"),
-        ],
-    };
-    if !methods.iter().any(|(n, _)| *n == object.normals) {
+    let methods = object.shape.normal_methods();
+    if !methods.contains(&object.normals) {
         object.normals = NormalMethod::Exact;
     }
-    let selected = methods
-        .iter()
-        .find(|(n, _)| *n == object.normals)
-        .map_or("", |(_, l)| l);
-    egui::ComboBox::from_label("normals")
-        .selected_text(selected)
-        .show_ui(ui, |ui| {
-            for &(n, label) in methods {
-                ui.selectable_value(&mut object.normals, n, label);
-            }
-        });
+    let shape = object.shape;
+    if shape == Shape::Plane {
+        ui.label(format!("normals: {}", normal_label(shape, object.normals)));
+    } else {
+        egui::ComboBox::from_label("normals")
+            .selected_text(normal_label(shape, object.normals))
+            .show_ui(ui, |ui| {
+                for &n in methods {
+                    ui.selectable_value(&mut object.normals, n, normal_label(shape, n));
+                }
+            });
+    }
     vec3_ui(ui, "translate", &mut object.translate, 0.02);
     vec3_ui(ui, "scale", &mut object.scale, 0.01);
     object.scale = object.scale.clamp(Vec3::splat(1e-3), Vec3::splat(1e3));
     vec3_ui(ui, "rotate °", &mut object.rotate_deg, 0.5);
     material_ui(ui, &mut object.material);
+}
+
+/// How the panel names normal `method` on `shape`.
+fn normal_label(shape: Shape, method: NormalMethod) -> &'static str {
+    match (shape, method) {
+        (Shape::Plane, _) => "cross product (p2 - p0) × (p1 - p0)",
+        (Shape::Sphere, NormalMethod::Exact) => "exact (ray/sphere per fragment)",
+        (Shape::Teapot, NormalMethod::Exact) => "exact (ray/patch per fragment)",
+        (Shape::Sphere, NormalMethod::Gradient) => "gradient n = p, interpolated",
+        (Shape::Teapot, NormalMethod::Gradient | NormalMethod::Parametric) => "patch partials, interpolated",
+        (Shape::Sphere, NormalMethod::Parametric) => "parametric dp/du × dp/dv",
+        (_, NormalMethod::Averaged) => "averaged faces",
+        (_, NormalMethod::Face) => "face (flat)",
+    }
 }
 
 /// The specular lobe plot: Phong's (v·r)^α and Blinn's (n·h)^β against the view angle in the

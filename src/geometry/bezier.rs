@@ -18,6 +18,14 @@ pub struct SurfaceDerivatives {
 /// Below this ratio |∂p/∂u × ∂p/∂v| / max(|∂p/∂u|, |∂p/∂v|)², the cross product is treated as zero.
 const DEGENERATE_RATIO: f32 = 1e-5;
 
+/// Whether ∂p/∂u × ∂p/∂v vanishes at `d` (see [`DEGENERATE_RATIO`]): a collapsed edge, where
+/// the raw formula gives no direction and [`parametric_normal`] takes the limit normal.
+#[must_use]
+pub fn partials_degenerate(d: &SurfaceDerivatives) -> bool {
+    let scale = d.du.length_squared().max(d.dv.length_squared());
+    d.du.cross(d.dv).length() <= DEGENERATE_RATIO * scale
+}
+
 /// Unit normal along ∂p/∂u × ∂p/∂v, with the limit normal where the cross product vanishes.
 ///
 /// Where an edge collapses to a point (the sphere's poles, the teapot's lid top and bottom
@@ -27,10 +35,8 @@ const DEGENERATE_RATIO: f32 = 1e-5;
 /// low end of the parameter domain, −1 at the high end. `None` only if no derivative helps.
 #[must_use]
 pub fn parametric_normal(d: &SurfaceDerivatives, inward: Vec2) -> Option<Vec3> {
-    let cross = d.du.cross(d.dv);
-    let scale = d.du.length_squared().max(d.dv.length_squared());
-    if cross.length() > DEGENERATE_RATIO * scale {
-        return crate::shading::safe_normalize(cross);
+    if !partials_degenerate(d) {
+        return crate::shading::safe_normalize(d.du.cross(d.dv));
     }
     let limit = if d.dv.length_squared() < d.du.length_squared() {
         inward.x * d.du.cross(d.duv)

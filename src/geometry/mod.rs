@@ -5,13 +5,15 @@
 //! clockwise; for our counter-clockwise order the same vector is (p1 − p0) × (p2 − p0).
 
 mod bezier;
+mod plane;
 mod ray;
 mod sphere;
 mod teapot;
 mod teapot_data;
 mod transform;
 
-pub use bezier::{BicubicPatch, SurfaceDerivatives, parametric_normal};
+pub use bezier::{BicubicPatch, SurfaceDerivatives, parametric_normal, partials_degenerate};
+pub use plane::{plane, plane_normal};
 pub use ray::{
     FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, SurfacePoint, exact_patch_point, exact_sphere_point, patch_point,
     ray_patch, ray_triangle, ray_unit_sphere,
@@ -37,9 +39,9 @@ pub enum NormalMethod {
     Gradient,
     /// Sphere: cross product of the parametric partials, with the limit normal at the poles.
     Parametric,
-    /// Sphere: area-weighted average of the faces around each vertex.
+    /// Sphere and teapot: area-weighted average of the faces around each vertex.
     Averaged,
-    /// Sphere: each face's plane normal (flat shading).
+    /// Sphere and teapot: each face's plane normal (flat shading).
     Face,
 }
 
@@ -130,6 +132,20 @@ impl Mesh {
             if let Some(average) = sums.get(&key(*p)).copied().and_then(crate::shading::safe_normalize) {
                 *n = average;
             }
+        }
+    }
+
+    /// The same mesh with the vertex normals `method` asks for, where they are not the ones it
+    /// was built with: averaged or face normals from its triangles; any other method keeps them.
+    #[must_use]
+    pub fn with_normals(mut self, method: NormalMethod) -> Mesh {
+        match method {
+            NormalMethod::Averaged => {
+                self.average_face_normals();
+                self
+            }
+            NormalMethod::Face => self.with_face_normals(),
+            NormalMethod::Exact | NormalMethod::Gradient | NormalMethod::Parametric => self,
         }
     }
 

@@ -327,3 +327,52 @@ fn teapot_chord_sag_falls_as_the_square_of_the_level() {
         );
     }
 }
+
+#[test]
+fn plane_normal_is_the_lectures_cross_product_and_every_cell_faces_it() {
+    // By hand: p0 = (−1, 0, −1), p1 = (1, 0, −1), p2 = (−1, 0, 1); p2 − p0 = (0, 0, 2),
+    // p1 − p0 = (2, 0, 0), (0, 0, 2) × (2, 0, 0) = (0·0 − 2·0, 2·2 − 0·0, 0·0 − 0·2) = (0, 4, 0).
+    assert_eq!(plane_normal(), Vec3::Y);
+    for cells in [1, 3, 8] {
+        let mesh = plane(cells);
+        assert_eq!(mesh.triangle_count(), (2 * cells * cells) as usize, "{cells} cells");
+        assert!(mesh.normals.iter().all(|&n| n == Vec3::Y), "{cells} cells");
+        for [a, b, c] in mesh.triangles() {
+            assert_eq!(face_normal(a, b, c), Some(Vec3::Y), "counter-clockwise from above");
+        }
+        let (lo, hi) = mesh.bounds();
+        assert_eq!((lo, hi), (Vec3::new(-1.0, 0.0, -1.0), Vec3::new(1.0, 0.0, 1.0)));
+    }
+}
+
+#[test]
+fn teapot_face_and_averaged_normals_come_from_its_triangles() {
+    let faces = teapot(6).with_normals(NormalMethod::Face);
+    assert_eq!(faces.triangle_count(), teapot(6).triangle_count());
+    for (t, [a, b, c]) in faces.indices.chunks_exact(3).zip(faces.triangles()) {
+        let n = face_normal(a, b, c).expect("degenerate triangles were dropped");
+        assert!(t.iter().all(|&i| faces.normals[i as usize] == n));
+    }
+    // Averaged normals lean from the partials' normal, more on a coarse grid than a fine one,
+    // and stay finite and unit length at the collapsed points.
+    let lean = |level: u32| {
+        let exact = teapot(level);
+        let averaged = exact.clone().with_normals(NormalMethod::Averaged);
+        averaged
+            .normals
+            .iter()
+            .for_each(|&n| assert_unit(n, "averaged teapot normal"));
+        let angles: Vec<f32> = exact
+            .normals
+            .iter()
+            .zip(&averaged.normals)
+            .map(|(&e, &a)| angle(e, a))
+            .collect();
+        angles.iter().sum::<f32>() / angles.len() as f32
+    };
+    let (coarse, fine) = (lean(4), lean(16));
+    assert!(
+        fine < 0.5 * coarse && coarse > 0.0,
+        "mean lean {coarse} at 4, {fine} at 16"
+    );
+}

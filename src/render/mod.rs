@@ -9,8 +9,8 @@ pub mod gpu;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
-    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, exact_sphere_point, ray_triangle, sphere, sphere_hull,
-    teapot, teapot_chord_sag, teapot_patches,
+    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, exact_sphere_point, plane, ray_triangle, sphere,
+    sphere_hull, teapot, teapot_chord_sag, teapot_patches,
 };
 use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, Shape, Tessellation};
 use crate::shading::Material;
@@ -20,15 +20,17 @@ fn shape_radius(shape: Shape) -> f32 {
     match shape {
         Shape::Sphere => 1.0,
         Shape::Teapot => 3f32.sqrt(),
+        Shape::Plane => 2f32.sqrt(),
     }
 }
 
 /// Radius of curvature that sets the tessellation: the sphere's radius; for the teapot's
 /// shading rules, its body (half its depth, 0.61 in the fitted units), whose patches each turn
-/// a quarter circle (its outline follows the measured chord sag instead).
+/// a quarter circle (its outline follows the measured chord sag instead); for the plane, its
+/// half-width (it has no curvature: only Gouraud's highlight asks it for cells).
 fn curvature_radius(shape: Shape) -> f32 {
     match shape {
-        Shape::Sphere => 1.0,
+        Shape::Sphere | Shape::Plane => 1.0,
         Shape::Teapot => 0.61,
     }
 }
@@ -192,6 +194,8 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
                     let pixels_per_unit = view.projected_radius(object.translate, object.transform().max_scale());
                     teapot_outline_level(pixels_per_unit).max(shading)
                 }
+                Shape::Plane if scene.shading.per_fragment() => 1,
+                Shape::Plane => shading,
             }
         }
     };
@@ -283,14 +287,26 @@ pub fn object_in_view(scene: &Scene, index: usize, view: &View) -> bool {
     )
 }
 
-/// The object's mesh in its own space at `level`.
+/// The object's mesh in its own space at `level`: the hull of a ray-cast sphere, else
+/// [`vertex_mesh`].
 #[must_use]
 pub fn object_mesh(scene: &Scene, index: usize, level: u32) -> Mesh {
     let object = &scene.objects[index];
-    match object.shape {
-        Shape::Sphere if ray_casts_sphere(scene, index) => sphere_hull(level),
-        Shape::Sphere => sphere(level, object.normals),
-        Shape::Teapot => teapot(level),
+    if ray_casts_sphere(scene, index) {
+        sphere_hull(level)
+    } else {
+        vertex_mesh(object.shape, object.normals, level)
+    }
+}
+
+/// A shape's mesh at `level` with the vertex normals of method `normals` (exact means the
+/// gradient or the partials at the vertices): what per-vertex shading draws.
+#[must_use]
+pub fn vertex_mesh(shape: Shape, normals: NormalMethod, level: u32) -> Mesh {
+    match shape {
+        Shape::Sphere => sphere(level, normals),
+        Shape::Teapot => teapot(level).with_normals(normals),
+        Shape::Plane => plane(level),
     }
 }
 
@@ -345,11 +361,12 @@ pub struct ExactSurface {
 
 impl ExactSurface {
     /// The exact surface of object `index`, or `None` unless it is shaded per fragment with
-    /// exact normals.
+    /// exact normals (and for a plane, whose mesh is its surface).
     #[must_use]
     pub fn of(scene: &Scene, index: usize) -> Option<Self> {
         let object = &scene.objects[index];
-        (object.normals == NormalMethod::Exact && scene.shading.per_fragment()).then(|| {
+        let curved = object.shape != Shape::Plane;
+        (curved && object.normals == NormalMethod::Exact && scene.shading.per_fragment()).then(|| {
             let world_from_object = object.transform().world_from_object();
             Self {
                 shape: object.shape,
@@ -375,6 +392,10 @@ impl ExactSurface {
                 let patch = &patches[(surface.z.round().max(0.0) as usize).min(patches.len() - 1)];
                 exact_patch_point(patch, o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD)
             }
+            Shape::Plane => crate::geometry::SurfacePoint {
+                position: o,
+                normal: crate::geometry::plane_normal(),
+            },
         };
         Some((
             self.world_from_object.transform_point3(point.position),

@@ -233,6 +233,31 @@ pub enum Shape {
     Sphere,
     /// The Utah teapot, fitted into [−1, 1]³.
     Teapot,
+    /// The square [−1, 1]² in the object's x–z plane, facing +y.
+    Plane,
+}
+
+impl Shape {
+    /// The normal methods this shape takes (the first is the default). The teapot's partials
+    /// are its gradient; on a plane every method gives the one cross-product normal.
+    #[must_use]
+    pub fn normal_methods(self) -> &'static [NormalMethod] {
+        match self {
+            Shape::Sphere | Shape::Plane => &[
+                NormalMethod::Exact,
+                NormalMethod::Gradient,
+                NormalMethod::Parametric,
+                NormalMethod::Averaged,
+                NormalMethod::Face,
+            ],
+            Shape::Teapot => &[
+                NormalMethod::Exact,
+                NormalMethod::Gradient,
+                NormalMethod::Averaged,
+                NormalMethod::Face,
+            ],
+        }
+    }
 }
 
 /// How finely an object is tessellated.

@@ -264,3 +264,25 @@ fn exposure_is_a_display_multiplier_validated_and_round_tripped() {
         "{error}"
     );
 }
+
+#[test]
+fn the_shipped_plane_loads_and_normal_methods_follow_the_shape() {
+    let scene = load(std::path::Path::new("scenes/plane.toml")).expect("shipped plane scene");
+    assert_eq!(scene.objects[0].shape, Shape::Plane);
+    let teapot = "[[objects]]\nshape = \"teapot\"\nnormals = \"face\"\n";
+    assert_eq!(
+        parse(teapot, "t.toml").expect("teapots take face normals").objects[0].normals,
+        NormalMethod::Face
+    );
+    let error = parse("[[objects]]\nshape = \"teapot\"\nnormals = \"parametric\"\n", "t.toml")
+        .expect_err("the teapot's partials are its gradient")
+        .to_string();
+    assert!(
+        error.contains("objects[0].normals") && error.contains("\"parametric\" does not apply to a teapot"),
+        "{error}"
+    );
+    assert!(
+        error.contains("\"exact\", \"gradient\", \"averaged\", \"face\""),
+        "{error}"
+    );
+}

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use super::{Camera, LightSpec, MaterialSpec, ObjectSpec, Projection, Scene, Shape, Tessellation, preset_names};
+use super::{Camera, LightSpec, MaterialSpec, ObjectSpec, Projection, Scene, Tessellation, preset_names};
 
 /// Most lights a scene may have.
 pub const MAX_LIGHTS: usize = 16;
@@ -174,17 +174,16 @@ impl ObjectSpec {
                 format!("{level} is outside the allowed range [{MIN_TESSELLATION}, {MAX_TESSELLATION}] (or \"auto\")"),
             );
         }
-        if self.shape == Shape::Teapot
-            && !matches!(
-                self.normals,
-                crate::geometry::NormalMethod::Exact | crate::geometry::NormalMethod::Gradient
-            )
-        {
+        let methods = self.shape.normal_methods();
+        if !methods.contains(&self.normals) {
+            let names: Vec<String> = methods.iter().map(|&m| format!("\"{}\"", toml_name(m))).collect();
             return fail(
                 &format!("{path}.normals"),
                 format!(
-                    "\"{}\" applies to spheres only; a teapot takes \"exact\" or \"gradient\" (the patch partials at the vertices)",
-                    toml_name(self.normals)
+                    "\"{}\" does not apply to a {}; it takes {}",
+                    toml_name(self.normals),
+                    toml_name(self.shape),
+                    names.join(", ")
                 ),
             );
         }
@@ -232,7 +231,7 @@ impl MaterialSpec {
     }
 }
 
-/// The scene-file spelling of a normal method.
-fn toml_name(method: crate::geometry::NormalMethod) -> String {
-    format!("{method:?}").to_lowercase()
+/// The scene-file spelling of a unit enum value (a normal method, a shape).
+fn toml_name(value: impl std::fmt::Debug) -> String {
+    format!("{value:?}").to_lowercase()
 }

@@ -413,11 +413,12 @@ impl MeshRenderer {
                 continue;
             }
             let level = tessellation_level(scene, index, view);
-            // Meshes are shared by every object that would build the same one: the teapot's
-            // does not depend on the method, the exact sphere's is its hull per fragment and
-            // the gradient mesh per vertex.
+            // Meshes are shared by every object that would build the same one: the plane's
+            // does not depend on the method, the teapot's is the same for exact and gradient,
+            // the exact sphere's is its hull per fragment and the gradient mesh per vertex.
             let normals = match (object.shape, object.normals) {
-                (Shape::Teapot, _) => NormalMethod::Gradient,
+                (Shape::Plane, _) | (Shape::Teapot, NormalMethod::Exact) => NormalMethod::Gradient,
+                (Shape::Teapot, n) => n,
                 (Shape::Sphere, NormalMethod::Exact) if !ray_casts_sphere(scene, index) => NormalMethod::Gradient,
                 (Shape::Sphere, n) => n,
             };

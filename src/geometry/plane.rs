@@ -1,0 +1,45 @@
+//! The plane: the square [−1, 1]² in the object's x–z plane, facing +y (a floor).
+
+use glam::Vec3;
+
+use super::{Mesh, face_normal};
+
+/// The plane's unit normal from three of its corners by the lecture's cross product,
+/// n = (p2 − p0) × (p1 − p0) for p0, p1, p2 seen clockwise from the front.
+#[must_use]
+pub fn plane_normal() -> Vec3 {
+    let (p0, p1, p2) = (
+        Vec3::new(-1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, -1.0),
+        Vec3::new(-1.0, 0.0, 1.0),
+    );
+    face_normal(p0, p2, p1).expect("three corners of the square are not collinear")
+}
+
+/// The square [−1, 1]² at y = 0 cut into `cells` × `cells` quads (2·cells² triangles, at least
+/// one cell), every vertex carrying [`plane_normal`]. Subdivision changes nothing for
+/// per-fragment shading; it gives Gouraud shading vertices to sample a highlight and f(d) at.
+#[must_use]
+pub fn plane(cells: u32) -> Mesh {
+    let cells = cells.max(1);
+    let row = cells + 1;
+    let normal = plane_normal();
+    let mut mesh = Mesh::default();
+    for i in 0..=cells {
+        let z = -1.0 + 2.0 * i as f32 / cells as f32;
+        for j in 0..=cells {
+            let x = -1.0 + 2.0 * j as f32 / cells as f32;
+            mesh.positions.push(Vec3::new(x, 0.0, z));
+            mesh.normals.push(normal);
+        }
+    }
+    for i in 0..cells {
+        for j in 0..cells {
+            let a = i * row + j;
+            let (b, c, d) = (a + row, a + row + 1, a + 1);
+            mesh.push_triangle(a, b, c);
+            mesh.push_triangle(a, c, d);
+        }
+    }
+    mesh
+}
