@@ -5,6 +5,7 @@ pub mod chart;
 pub mod compare;
 pub mod error;
 pub mod font;
+pub mod hedgehog;
 pub mod studies;
 pub mod truth;
 
