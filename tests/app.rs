@@ -290,3 +290,86 @@ fn dragging_a_light_marker_moves_the_light_in_the_screen_plane() {
         "the marker followed the pointer to {to:?}: {at:?}"
     );
 }
+
+/// Pixels above the legend (the bottom 60 rows) that differ between `before` and `after` and
+/// in `after` have a quill's colour of the hedgehog's scale (blue 60): how many are red (≥ 7°
+/// off the exact normal) and how many green (< 2° off).
+fn quill_pixels(before: &image::RgbaImage, after: &image::RgbaImage) -> (usize, usize) {
+    let (mut red, mut green) = (0, 0);
+    let above_legend = (after.height() - 60) * after.width();
+    for (b, a) in before.pixels().zip(after.pixels()).take(above_legend as usize) {
+        let [r, g, bl, _] = a.0;
+        if b == a || !(55..=65).contains(&bl) {
+            continue;
+        }
+        red += usize::from(r >= 230 && g <= 140);
+        green += usize::from(g >= 210 && r <= 110);
+    }
+    (red, green)
+}
+
+#[test]
+fn the_hedgehog_colours_quills_by_their_error_and_rings_the_poles() {
+    let Some(mut harness) = harness() else { return };
+    let coarse = |harness: &mut Harness<'static, ExplorerApp>, normals| {
+        let app = harness.state_mut();
+        app.selected_object = 0;
+        app.scene.objects.truncate(1);
+        let object = &mut app.scene.objects[0];
+        object.translate = glam::Vec3::ZERO;
+        object.normals = normals;
+        object.tessellation = shading_explorer::scene::Tessellation::Level(6);
+        // From above, so the north pole faces the eye.
+        app.scene.camera.eye = glam::Vec3::new(0.0, 3.5, 3.0);
+        app.scene.camera.target = glam::Vec3::ZERO;
+    };
+    coarse(&mut harness, shading_explorer::geometry::NormalMethod::Face);
+    settle(&mut harness);
+    let plain = harness.render().expect("the harness renders");
+    harness.get_by_label("hedgehog").click();
+    harness.run();
+    assert!(harness.state().hedgehog.shown);
+    let faces = harness.render().expect("the harness renders");
+    let (red, green) = quill_pixels(&plain, &faces);
+    assert!(
+        red > 50,
+        "face normals at 6 bands lean by up to 21°: {red} red, {green} green"
+    );
+    coarse(&mut harness, shading_explorer::geometry::NormalMethod::Gradient);
+    settle(&mut harness);
+    let before = harness.render().expect("the harness renders");
+    harness.state_mut().hedgehog.shown = false;
+    harness.run();
+    let off = harness.render().expect("the harness renders");
+    if let Some(dir) = std::env::var_os("SHADING_EXPLORER_SCREENSHOTS") {
+        faces
+            .save(std::path::Path::new(&dir).join("hedgehog-face.png"))
+            .expect("saved");
+        before
+            .save(std::path::Path::new(&dir).join("hedgehog-gradient.png"))
+            .expect("saved");
+    }
+    let (red, green) = quill_pixels(&off, &before);
+    assert!(
+        red == 0 && green > 50,
+        "gradient normals are exact: {red} red, {green} green"
+    );
+    let ringed = before
+        .pixels()
+        .zip(off.pixels())
+        .filter(|(a, b)| a != b && a.0[0] >= 250 && (140..=160).contains(&a.0[1]) && a.0[2] <= 50)
+        .count();
+    assert!(ringed > 20, "the pole is ringed: {ringed} pixels");
+    // The raw formula at the pole: dp/du × dp/dv is rounding noise, drawn in magenta beside the
+    // handled limit normal.
+    harness.state_mut().hedgehog.shown = true;
+    harness.get_by_label("raw formula").click();
+    harness.run();
+    let raw = harness.render().expect("the harness renders");
+    let magenta = raw
+        .pixels()
+        .zip(before.pixels())
+        .filter(|(a, b)| a != b && a.0[0] >= 240 && a.0[1] <= 100 && a.0[2] >= 240)
+        .count();
+    assert!(magenta > 5, "the raw direction is drawn: {magenta} pixels");
+}

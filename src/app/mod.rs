@@ -2,6 +2,7 @@
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
 mod drawer;
+mod hedgehog;
 mod inspector;
 mod panel;
 mod studies;
@@ -72,6 +73,8 @@ pub struct ExplorerApp {
     pub explanation: String,
     /// The specular lobe plot's light angle and its cached best β.
     pub lobe: LobeView,
+    /// The hedgehog overlay of the selected object's vertex normals.
+    pub hedgehog: hedgehog::HedgehogView,
     /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
     inspection: Option<Inspection>,
     /// Counts the inspected points, so each opens its inspector window anew beside it.
@@ -193,6 +196,7 @@ impl ExplorerApp {
             speed: SpeedWindow::default(),
             explanation: String::new(),
             lobe: LobeView::default(),
+            hedgehog: hedgehog::HedgehogView::default(),
             inspection: None,
             inspector_placement: 0,
             options,
@@ -428,6 +432,9 @@ impl eframe::App for ExplorerApp {
         let ctx = ui.ctx().clone();
         self.inspector_ui(&ctx);
         self.vectors_overlay(&ctx);
+        if let Some(viewport) = self.viewport.as_ref() {
+            self.hedgehog.paint(&ctx, viewport, &self.drawn, self.selected_object);
+        }
         self.compare
             .ui(&ctx, &self.scene, self.viewport.as_mut().map(Viewport::offscreen_mut));
         self.speed.ui(&ctx, &self.scene, self.viewport.as_ref());

@@ -418,6 +418,12 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
                 }
             });
     }
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut app.hedgehog.shown, "hedgehog")
+            .on_hover_text("Draw this object's vertex normals as quills, coloured by their angle to the exact normal; degenerate points (the sphere's poles, the teapot's collapsed edges) are ringed");
+        ui.add_enabled(app.hedgehog.shown, egui::Checkbox::new(&mut app.hedgehog.raw, "raw formula"))
+            .on_hover_text("At degenerate points also draw what the raw n = dp/du × dp/dv gives (zero or rounding noise) beside the handled limit normal");
+    });
     vec3_ui(ui, "translate", &mut object.translate, 0.02);
     vec3_ui(ui, "scale", &mut object.scale, 0.01);
     object.scale = object.scale.clamp(Vec3::splat(1e-3), Vec3::splat(1e3));

@@ -177,6 +177,12 @@ impl Viewport {
         })
     }
 
+    /// The view the renderer uses for the scene on show at the viewport's size.
+    #[must_use]
+    pub fn view(&self) -> Option<&crate::render::View> {
+        self.view.as_ref()
+    }
+
     /// The view's area on screen, once laid out.
     #[must_use]
     pub fn rect(&self) -> Option<egui::Rect> {
