@@ -3,7 +3,7 @@
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-use shading_explorer::app::{ExplorerApp, Options, Quality, starting_scene};
+use shading_explorer::app::{ExplorerApp, Options, Quality, Viewport, starting_scene};
 use shading_explorer::shading::Model;
 
 /// The app in a wgpu-backed harness; `None` (after saying why) without an adapter, unless
@@ -372,4 +372,158 @@ fn the_hedgehog_colours_quills_by_their_error_and_rings_the_poles() {
         .filter(|(a, b)| a != b && a.0[0] >= 240 && a.0[1] <= 100 && a.0[2] >= 240)
         .count();
     assert!(magenta > 5, "the raw direction is drawn: {magenta} pixels");
+}
+
+/// Saves `image` as `name` in the folder SHADING_EXPLORER_SCREENSHOTS names, if it is set (how
+/// the README's app pictures are made).
+fn keep_screenshot(image: &image::RgbaImage, name: &str) {
+    if let Some(dir) = std::env::var_os("SHADING_EXPLORER_SCREENSHOTS") {
+        image
+            .save(std::path::Path::new(&dir).join(name))
+            .expect("the screenshot folder is writable");
+    }
+}
+
+/// Runs frames until the viewport shows the full picture of the scene and the A/B view's B
+/// picture is of it too.
+fn settle_ab(harness: &mut Harness<'static, ExplorerApp>) {
+    let start = std::time::Instant::now();
+    loop {
+        settle(harness);
+        harness.step();
+        let app = harness.state();
+        if !app.ab.busy() && app.ab.current_for(&app.scene) {
+            return;
+        }
+        assert!(start.elapsed().as_secs() < 180, "B was never drawn");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn the_wipe_shows_a_left_and_b_right_where_it_is_dragged() {
+    use shading_explorer::app::{AbMode, BSource};
+    let Some(mut harness) = harness() else { return };
+    {
+        let app = harness.state_mut();
+        let mut blue = app.scene.clone();
+        blue.background = glam::Vec3::new(0.0, 0.0, 1.0);
+        app.ab.source = BSource::Snapshot(Box::new(blue));
+        app.ab.mode = AbMode::Wipe;
+        app.ab.wipe = 0.25;
+        app.scene.background = glam::Vec3::new(1.0, 0.0, 0.0);
+    }
+    settle_ab(&mut harness);
+    let rect = harness
+        .state()
+        .viewport
+        .as_ref()
+        .and_then(Viewport::rect)
+        .expect("laid out");
+    let at = |image: &image::RgbaImage, fraction: f32| {
+        let x = rect.min.x + fraction * rect.width();
+        image.get_pixel(x as u32, (rect.max.y - 30.0) as u32).0
+    };
+    let image = harness.render().expect("the harness renders");
+    assert_eq!(at(&image, 0.1), [255, 0, 0, 255], "A left of the wipe");
+    assert_eq!(at(&image, 0.6), [0, 0, 255, 255], "B right of it");
+    // Drag the handle from a quarter to three quarters of the width.
+    let grab = egui::pos2(rect.min.x + 0.25 * rect.width(), rect.center().y + 100.0);
+    let drop = egui::pos2(rect.min.x + 0.75 * rect.width(), grab.y);
+    harness.input_mut().events.push(egui::Event::PointerMoved(grab));
+    harness.step();
+    harness.input_mut().events.push(egui::Event::PointerButton {
+        pos: grab,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.step();
+    for k in 1..=10 {
+        let t = k as f32 / 10.0;
+        harness
+            .input_mut()
+            .events
+            .push(egui::Event::PointerMoved(grab + t * (drop - grab)));
+        harness.step();
+    }
+    harness.input_mut().events.push(egui::Event::PointerButton {
+        pos: drop,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.step();
+    let app = harness.state();
+    assert!(
+        (app.ab.wipe - 0.75).abs() < 0.01,
+        "the wipe follows the handle: {}",
+        app.ab.wipe
+    );
+    assert_eq!(
+        app.scene.background,
+        glam::Vec3::new(1.0, 0.0, 0.0),
+        "dragging the handle edits nothing"
+    );
+    let image = harness.render().expect("the harness renders");
+    keep_screenshot(&image, "app-wipe-test.png");
+    assert_eq!(at(&image, 0.6), [255, 0, 0, 255], "A now reaches past 0.6");
+    assert_eq!(at(&image, 0.8), [0, 0, 255, 255], "B beyond the wipe");
+}
+
+#[test]
+fn the_difference_view_shows_where_phong_and_blinn_differ() {
+    use shading_explorer::app::{AbMode, BSource};
+    let Some(mut harness) = harness() else { return };
+    {
+        let app = harness.state_mut();
+        app.ab.source = BSource::SwitchedModel;
+        app.ab.mode = AbMode::Difference;
+    }
+    settle_ab(&mut harness);
+    let rect = harness
+        .state()
+        .viewport
+        .as_ref()
+        .and_then(Viewport::rect)
+        .expect("laid out");
+    let image = harness.render().expect("the harness renders");
+    keep_screenshot(&image, "app-difference.png");
+    let inside = |x: u32, y: u32| {
+        let p = egui::pos2(x as f32, y as f32);
+        rect.contains(p) && p.y > rect.min.y + 30.0 && p.y < rect.max.y - 60.0
+    };
+    let (mut black, mut coloured) = (0, 0);
+    for (x, y, p) in image.enumerate_pixels() {
+        if inside(x, y) {
+            black += usize::from(p.0 == [0, 0, 0, 255]);
+            coloured += usize::from(p.0 != [0, 0, 0, 255]);
+        }
+    }
+    // The background and the diffuse-only parts agree (black); the highlights differ.
+    assert!(black > coloured && coloured > 500, "{black} black, {coloured} coloured");
+}
+
+#[test]
+fn snapshot_as_b_then_swap_exchanges_a_and_b() {
+    use shading_explorer::app::{AbMode, BSource};
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.get_by_label("Snapshot as B").click();
+    harness.run();
+    assert_eq!(harness.state().ab.mode, AbMode::Wipe, "a new B shows at once");
+    harness.get_by_label("Phong (v·r)^α").click();
+    harness.run();
+    assert_eq!(harness.state().scene.model, Model::Phong);
+    harness.get_by_label("swap").click();
+    harness.run();
+    let app = harness.state();
+    assert_eq!(app.scene.model, Model::Blinn, "A is the snapshot again");
+    assert!(
+        matches!(&app.ab.source, BSource::Snapshot(b) if b.model == Model::Phong),
+        "B is the edited A"
+    );
+    harness.get_by_label("B: Phong/Blinn").click();
+    harness.run();
+    assert_eq!(harness.state().ab.source, BSource::SwitchedModel);
 }

@@ -97,3 +97,32 @@ pub fn measure(test: &Frame, truth: &Frame) -> ErrorStats {
         .fold(0.0, f64::max);
     stats
 }
+
+/// Per pixel, the largest difference over R, G and B between two RGBA8 pictures of one size,
+/// in 8-bit steps (|A − B| as the A/B view's heat map shows it); `None` when the sizes differ.
+#[must_use]
+pub fn difference_steps(a: &[u8], b: &[u8]) -> Option<Vec<u8>> {
+    (a.len() == b.len() && a.len() % 4 == 0).then(|| {
+        a.chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .map(|(p, q)| (0..3).map(|k| p[k].abs_diff(q[k])).max().unwrap_or(0))
+            .collect()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn difference_steps_take_the_largest_channel_per_pixel() {
+        let a = [10, 20, 30, 255, 0, 0, 0, 255];
+        let b = [13, 12, 30, 0, 0, 0, 1, 255];
+        assert_eq!(
+            difference_steps(&a, &b),
+            Some(vec![8, 1]),
+            "|20 − 12| = 8; alpha is ignored"
+        );
+        assert_eq!(difference_steps(&a, &b[..4]), None);
+    }
+}

@@ -1,6 +1,7 @@
 //! The explorer app: a side panel that edits every parameter of the scene, and a viewport drawn
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
+mod ab;
 mod drawer;
 mod hedgehog;
 mod inspector;
@@ -14,6 +15,7 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use crate::scene::{self, Scene};
+pub use ab::{AbMode, AbView, BSource, b_scene};
 pub use studies::{CompareWindow, GALLERY, SpeedWindow, explanation, gallery_scene};
 pub use viewport::{Quality, SETTLE, Viewport};
 
@@ -73,6 +75,8 @@ pub struct ExplorerApp {
     pub explanation: String,
     /// The specular lobe plot's light angle and its cached best β.
     pub lobe: LobeView,
+    /// The A/B view: B beside the scene, by a wipe or as a difference.
+    pub ab: ab::AbView,
     /// The hedgehog overlay of the selected object's vertex normals.
     pub hedgehog: hedgehog::HedgehogView,
     /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
@@ -197,6 +201,7 @@ impl ExplorerApp {
             explanation: String::new(),
             lobe: LobeView::default(),
             hedgehog: hedgehog::HedgehogView::default(),
+            ab: ab::AbView::default(),
             inspection: None,
             inspector_placement: 0,
             options,
@@ -423,7 +428,11 @@ impl eframe::App for ExplorerApp {
                 self.drawn = Arc::new(self.scene.clone());
             }
             match self.viewport.as_mut() {
-                Some(viewport) => viewport.ui(ui, &mut self.scene, &self.drawn, &self.home_camera),
+                Some(viewport) => {
+                    self.ab.controls(ui, &mut self.scene);
+                    viewport.ui(ui, &mut self.scene, &self.drawn, &self.home_camera);
+                    self.ab.ui(ui, viewport, &self.drawn);
+                }
                 None => {
                     ui.centered_and_justified(|ui| ui.label(&self.status));
                 }

@@ -97,6 +97,8 @@ pub struct Viewport {
     view: Option<crate::render::View>,
     /// The point light being dragged, if a drag began on its marker.
     dragged_light: Option<usize>,
+    /// The last full-quality picture put on show, and its scene (the A/B view compares it).
+    last_full: Option<(Arc<Scene>, Arc<egui::ColorImage>)>,
 }
 
 /// Radius of a point light's marker, in points.
@@ -143,6 +145,7 @@ impl Viewport {
             rect: None,
             view: None,
             dragged_light: None,
+            last_full: None,
         }
     }
 
@@ -175,6 +178,18 @@ impl Viewport {
             let (x, y) = (clip.x / clip.w, clip.y / clip.w);
             rect.min + egui::vec2(0.5 * (x + 1.0) * rect.width(), 0.5 * (1.0 - y) * rect.height())
         })
+    }
+
+    /// The last full-quality picture put on show, and the scene it shows.
+    #[must_use]
+    pub fn full_picture(&self) -> Option<(&Arc<Scene>, &Arc<egui::ColorImage>)> {
+        self.last_full.as_ref().map(|(s, i)| (s, i))
+    }
+
+    /// Whether the full frame is drawn with 4x MSAA.
+    #[must_use]
+    pub fn full_samples(&self) -> u32 {
+        if self.msaa { 4 } else { 1 }
     }
 
     /// The view the renderer uses for the scene on show at the viewport's size.
@@ -420,7 +435,7 @@ impl Viewport {
                 sequence: self.sequence,
                 scene: Arc::clone(scene),
                 size,
-                samples: if self.msaa { 4 } else { 1 },
+                samples: self.full_samples(),
             });
             self.asked_full = Some((Arc::clone(scene), size, self.msaa));
         }
@@ -463,6 +478,9 @@ impl Viewport {
             }
         };
         self.error = None;
+        if quality == Quality::Full {
+            self.last_full = Some((Arc::clone(&drawn.request.scene), Arc::new(image.clone())));
+        }
         match &mut self.texture {
             Some(texture) => texture.set(image, egui::TextureOptions::LINEAR),
             None => self.texture = Some(ctx.load_texture("viewport", image, egui::TextureOptions::LINEAR)),

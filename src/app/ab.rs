@@ -1,0 +1,400 @@
+//! A/B in the main view: the scene (A) against a snapshot or a variant of it (B), split by a
+//! draggable wipe or shown as |A − B| in 8-bit steps. B is drawn on a thread of its own at the
+//! size and samples of A's full frame, once the view is still, so the two line up pixel for
+//! pixel.
+
+use std::sync::Arc;
+
+use super::drawer::{Drawer, Quality, Request};
+use super::viewport::Viewport;
+use crate::analysis::error::difference_steps;
+use crate::scene::{Scene, ShadingFrequency};
+use crate::shading::Model;
+
+/// What B is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BSource {
+    /// A scene kept as it was (seen with A's camera).
+    Snapshot(Box<Scene>),
+    /// A with Phong and Blinn switched.
+    SwitchedModel,
+    /// A with per-vertex and per-fragment shading switched.
+    SwitchedShading,
+}
+
+/// How A and B share the view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AbMode {
+    /// A alone.
+    Off,
+    /// A left of the wipe, B right of it.
+    Wipe,
+    /// |A − B| per pixel as a heat map.
+    Difference,
+}
+
+/// The heat map's bins: the smallest difference in 8-bit steps each starts at, and its colour.
+pub const HEAT_BINS: [(u8, egui::Color32); 7] = [
+    (0, egui::Color32::from_rgb(0, 0, 0)),
+    (1, egui::Color32::from_rgb(40, 40, 170)),
+    (2, egui::Color32::from_rgb(30, 150, 210)),
+    (4, egui::Color32::from_rgb(50, 200, 60)),
+    (8, egui::Color32::from_rgb(230, 200, 40)),
+    (16, egui::Color32::from_rgb(240, 100, 30)),
+    (32, egui::Color32::from_rgb(255, 255, 255)),
+];
+
+/// The heat map's colour for a difference of `steps`.
+#[must_use]
+pub fn heat_color(steps: u8) -> egui::Color32 {
+    HEAT_BINS
+        .iter()
+        .rev()
+        .find(|(from, _)| steps >= *from)
+        .map_or(egui::Color32::BLACK, |&(_, c)| c)
+}
+
+/// The A/B view's state.
+pub struct AbView {
+    /// How A and B share the view.
+    pub mode: AbMode,
+    /// What B is.
+    pub source: BSource,
+    /// Where B begins, as a fraction of the view's width.
+    pub wipe: f32,
+    drawer: Option<Drawer>,
+    /// B's scene for the A it was made from (remade when A changes).
+    b_for: Option<(Arc<Scene>, Arc<Scene>)>,
+    /// The last request: B's scene, size and samples.
+    asked: Option<(Arc<Scene>, [u32; 2], u32)>,
+    sequence: u64,
+    /// B's picture on show: its scene and the image.
+    shown: Option<(Arc<Scene>, Arc<egui::ColorImage>)>,
+    texture: Option<egui::TextureHandle>,
+    /// The heat map and the two pictures it was made from.
+    heat: Option<(Arc<egui::ColorImage>, Arc<egui::ColorImage>, egui::TextureHandle)>,
+}
+
+impl Default for AbView {
+    fn default() -> Self {
+        Self {
+            mode: AbMode::Off,
+            source: BSource::SwitchedModel,
+            wipe: 0.5,
+            drawer: None,
+            b_for: None,
+            asked: None,
+            sequence: 0,
+            shown: None,
+            texture: None,
+            heat: None,
+        }
+    }
+}
+
+/// A's scene with what `source` changes.
+#[must_use]
+pub fn b_scene(source: &BSource, a: &Scene) -> Scene {
+    match source {
+        BSource::Snapshot(snapshot) => Scene {
+            camera: a.camera,
+            ..(**snapshot).clone()
+        },
+        BSource::SwitchedModel => Scene {
+            model: match a.model {
+                Model::Phong => Model::Blinn,
+                Model::Blinn => Model::Phong,
+            },
+            ..a.clone()
+        },
+        BSource::SwitchedShading => Scene {
+            shading: match a.shading {
+                ShadingFrequency::Vertex => ShadingFrequency::Fragment,
+                ShadingFrequency::Fragment | ShadingFrequency::Normals => ShadingFrequency::Vertex,
+            },
+            ..a.clone()
+        },
+    }
+}
+
+/// "Blinn, fragment": what tells A and B apart in their labels.
+fn describe(scene: &Scene) -> String {
+    format!("{:?}, {:?}", scene.model, scene.shading).to_lowercase()
+}
+
+impl AbView {
+    /// Whether B is still being drawn (the UI tests wait for it).
+    #[must_use]
+    pub fn busy(&self) -> bool {
+        self.drawer.as_ref().is_some_and(Drawer::busy)
+    }
+
+    /// Whether B's picture on show is of B for `a` as it is now.
+    #[must_use]
+    pub fn current(&self, a: &Arc<Scene>) -> bool {
+        match (&self.b_for, &self.shown) {
+            (Some((for_a, b)), Some((shown, _))) => Arc::ptr_eq(for_a, a) && Arc::ptr_eq(b, shown),
+            _ => false,
+        }
+    }
+
+    /// Whether B's picture on show is of B for a scene equal to `a` (for callers that hold a
+    /// copy of A rather than the viewport's own).
+    #[must_use]
+    pub fn current_for(&self, a: &Scene) -> bool {
+        self.shown
+            .as_ref()
+            .is_some_and(|(shown, _)| **shown == b_scene(&self.source, a))
+    }
+
+    /// The mode switches and the buttons that set B; "swap" edits `scene` (A).
+    pub fn controls(&mut self, ui: &mut egui::Ui, scene: &mut Scene) {
+        ui.horizontal(|ui| {
+            ui.label("A/B:");
+            ui.selectable_value(&mut self.mode, AbMode::Off, "off")
+                .on_hover_text("The scene alone");
+            ui.selectable_value(&mut self.mode, AbMode::Wipe, "wipe")
+                .on_hover_text("A left of the line, B right of it; drag the line");
+            ui.selectable_value(&mut self.mode, AbMode::Difference, "|A - B|")
+                .on_hover_text("The largest channel difference per pixel, in 8-bit steps");
+            let mut set = |source: BSource, mode: &mut AbMode| {
+                self.source = source;
+                if *mode == AbMode::Off {
+                    *mode = AbMode::Wipe;
+                }
+            };
+            if ui
+                .button("Snapshot as B")
+                .on_hover_text("Keep the scene as it is now as B")
+                .clicked()
+            {
+                set(BSource::Snapshot(Box::new(scene.clone())), &mut self.mode);
+            }
+            if ui
+                .button("B: Phong/Blinn")
+                .on_hover_text("B = A with the model switched")
+                .clicked()
+            {
+                set(BSource::SwitchedModel, &mut self.mode);
+            }
+            if ui
+                .button("B: vertex/fragment")
+                .on_hover_text("B = A with per-vertex and per-fragment shading switched")
+                .clicked()
+            {
+                set(BSource::SwitchedShading, &mut self.mode);
+            }
+            if ui.button("swap").on_hover_text("Exchange A and B").clicked() {
+                self.swap(scene);
+            }
+        });
+    }
+
+    /// Exchanges A and B: a snapshot becomes A (with A's camera) and A the snapshot; a variant
+    /// is applied to A, so B shows the A that was.
+    fn swap(&mut self, scene: &mut Scene) {
+        let b = b_scene(&self.source, scene);
+        if let BSource::Snapshot(snapshot) = &mut self.source {
+            **snapshot = scene.clone();
+        }
+        *scene = b;
+    }
+
+    /// Asks for B once A's full frame is on show, takes B's picture, and paints B over the
+    /// viewport (right of the wipe, or the heat map), with the wipe's handle and the labels.
+    pub fn ui(&mut self, ui: &mut egui::Ui, viewport: &Viewport, a: &Arc<Scene>) {
+        let (Some(rect), Some(view)) = (viewport.rect(), viewport.view()) else {
+            return;
+        };
+        if self.mode == AbMode::Off {
+            return;
+        }
+        let size = [view.width, view.height];
+        if !self.b_for.as_ref().is_some_and(|(for_a, _)| Arc::ptr_eq(for_a, a)) {
+            self.b_for = Some((Arc::clone(a), Arc::new(b_scene(&self.source, a))));
+        }
+        let Some((_, b)) = self.b_for.clone() else { return };
+        self.request(ui.ctx(), viewport, &b, size);
+        self.receive(ui.ctx());
+        let painter = ui.painter().with_clip_rect(rect);
+        let font = egui::FontId::proportional(14.0);
+        let note = if self.current(a) { "" } else { " (drawing…)" };
+        let b_label = match self.source {
+            BSource::Snapshot(_) => format!("snapshot, {}{note}", describe(&b)),
+            _ => format!("{}{note}", describe(&b)),
+        };
+        match self.mode {
+            AbMode::Wipe => self.paint_wipe(ui, rect, &describe(a), &b_label),
+            AbMode::Difference => {
+                self.paint_heat(ui.ctx(), &painter, rect, viewport, a);
+                painter.text(
+                    rect.left_top() + egui::vec2(8.0, 8.0),
+                    egui::Align2::LEFT_TOP,
+                    format!("|A - B|: A {} against B {b_label}", describe(a)),
+                    font,
+                    egui::Color32::WHITE,
+                );
+            }
+            AbMode::Off => {}
+        }
+    }
+
+    /// Asks for B at A's full-frame size and samples, once A's full frame of `a` is on show.
+    fn request(&mut self, ctx: &egui::Context, viewport: &Viewport, b: &Arc<Scene>, size: [u32; 2]) {
+        let samples = viewport.full_samples();
+        let asked = self
+            .asked
+            .as_ref()
+            .is_some_and(|(s, sz, n)| Arc::ptr_eq(s, b) && *sz == size && *n == samples);
+        let a_still = viewport.full_picture().is_some_and(|(s, image)| {
+            viewport.showing(s) == Some((Quality::Full, true)) && image.size == [size[0] as usize, size[1] as usize]
+        });
+        if asked || !a_still {
+            return;
+        }
+        let drawer = self
+            .drawer
+            .get_or_insert_with(|| Drawer::spawn("A/B view", viewport.context(), ctx.clone()));
+        self.sequence += 1;
+        drawer.request(Request {
+            quality: Quality::Full,
+            viewport: size,
+            sequence: self.sequence,
+            scene: Arc::clone(b),
+            size,
+            samples,
+        });
+        self.asked = Some((Arc::clone(b), size, samples));
+    }
+
+    /// Puts B's finished picture on show.
+    fn receive(&mut self, ctx: &egui::Context) {
+        let Some(drawn) = self.drawer.as_ref().and_then(Drawer::take) else {
+            return;
+        };
+        let Ok(image) = drawn.image else { return };
+        match &mut self.texture {
+            Some(texture) => texture.set(image.clone(), egui::TextureOptions::LINEAR),
+            None => self.texture = Some(ctx.load_texture("A/B view B", image.clone(), egui::TextureOptions::LINEAR)),
+        }
+        self.shown = Some((drawn.request.scene, Arc::new(image)));
+    }
+
+    /// B right of the wipe, the line and its handle (dragging it moves the wipe), and labels.
+    fn paint_wipe(&mut self, ui: &mut egui::Ui, rect: egui::Rect, a: &str, b: &str) {
+        let x = rect.min.x + self.wipe.clamp(0.0, 1.0) * rect.width();
+        let painter = ui.painter().with_clip_rect(rect);
+        if let Some(texture) = &self.texture {
+            let right = egui::Rect::from_min_max(egui::pos2(x, rect.min.y), rect.max);
+            let uv = egui::Rect::from_min_max(egui::pos2(self.wipe.clamp(0.0, 1.0), 0.0), egui::pos2(1.0, 1.0));
+            painter.image(texture.id(), right, uv, egui::Color32::WHITE);
+        }
+        let handle = egui::Rect::from_center_size(egui::pos2(x, rect.center().y), egui::vec2(14.0, rect.height()));
+        let response = ui
+            .interact(handle, egui::Id::unique("A/B wipe"), egui::Sense::drag())
+            .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
+        if response.dragged()
+            && let Some(at) = response.interact_pointer_pos()
+        {
+            self.wipe = ((at.x - rect.min.x) / rect.width()).clamp(0.0, 1.0);
+        }
+        painter.line_segment(
+            [egui::pos2(x, rect.min.y), egui::pos2(x, rect.max.y)],
+            egui::Stroke::new(2.0, egui::Color32::WHITE),
+        );
+        painter.circle(
+            egui::pos2(x, rect.center().y),
+            8.0,
+            egui::Color32::from_gray(40),
+            egui::Stroke::new(2.0, egui::Color32::WHITE),
+        );
+        let font = egui::FontId::proportional(14.0);
+        let white = egui::Color32::WHITE;
+        painter.text(
+            egui::pos2(x - 8.0, rect.min.y + 8.0),
+            egui::Align2::RIGHT_TOP,
+            format!("A: {a}"),
+            font.clone(),
+            white,
+        );
+        painter.text(
+            egui::pos2(x + 8.0, rect.min.y + 8.0),
+            egui::Align2::LEFT_TOP,
+            format!("B: {b}"),
+            font,
+            white,
+        );
+    }
+
+    /// The heat map of |A − B| over the view, with its legend, once both pictures are of one
+    /// size (made again only when either picture changes).
+    fn paint_heat(
+        &mut self,
+        ctx: &egui::Context,
+        painter: &egui::Painter,
+        rect: egui::Rect,
+        viewport: &Viewport,
+        a: &Arc<Scene>,
+    ) {
+        let (Some((a_scene, a_image)), Some((_, b_image))) = (viewport.full_picture(), self.shown.as_ref()) else {
+            return;
+        };
+        if !Arc::ptr_eq(a_scene, a) {
+            return;
+        }
+        let fresh = self
+            .heat
+            .as_ref()
+            .is_some_and(|(ha, hb, _)| Arc::ptr_eq(ha, a_image) && Arc::ptr_eq(hb, b_image));
+        if !fresh {
+            let Some(steps) = difference_steps(a_image.as_raw(), b_image.as_raw()) else {
+                return;
+            };
+            let pixels = steps.into_iter().map(heat_color).collect();
+            let image = egui::ColorImage::new(a_image.size, pixels);
+            let texture = ctx.load_texture("A/B difference", image, egui::TextureOptions::NEAREST);
+            self.heat = Some((Arc::clone(a_image), Arc::clone(b_image), texture));
+        }
+        if let Some((_, _, texture)) = &self.heat {
+            let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+            painter.image(texture.id(), rect, uv, egui::Color32::WHITE);
+        }
+        heat_legend(painter, rect);
+    }
+}
+
+/// The heat map's legend in the view's lower left corner: one swatch per bin.
+fn heat_legend(painter: &egui::Painter, rect: egui::Rect) {
+    let font = egui::FontId::proportional(13.0);
+    let mut at = rect.left_bottom() + egui::vec2(10.0, -24.0);
+    painter.text(
+        at + egui::vec2(0.0, -6.0),
+        egui::Align2::LEFT_BOTTOM,
+        "difference in 8-bit steps (1/255)",
+        font.clone(),
+        egui::Color32::WHITE,
+    );
+    for (k, &(from, color)) in HEAT_BINS.iter().enumerate() {
+        let label = match HEAT_BINS.get(k + 1) {
+            Some(&(next, _)) if next == from + 1 => format!("{from}"),
+            Some(&(next, _)) => format!("{from}-{}", next - 1),
+            None => format!("{from}+"),
+        };
+        let swatch = egui::Rect::from_min_size(at, egui::vec2(14.0, 14.0));
+        painter.rect_filled(swatch, 0.0, color);
+        painter.rect_stroke(
+            swatch,
+            0.0,
+            egui::Stroke::new(1.0, egui::Color32::GRAY),
+            egui::StrokeKind::Inside,
+        );
+        let end = painter.text(
+            at + egui::vec2(18.0, 7.0),
+            egui::Align2::LEFT_CENTER,
+            label,
+            font.clone(),
+            egui::Color32::WHITE,
+        );
+        at.x = end.max.x + 12.0;
+    }
+}
