@@ -527,3 +527,27 @@ fn snapshot_as_b_then_swap_exchanges_a_and_b() {
     harness.run();
     assert_eq!(harness.state().ab.source, BSource::SwitchedModel);
 }
+
+#[test]
+fn showing_a_loaded_scene_never_changes_its_values() {
+    let Some(mut harness) = harness() else { return };
+    let text = "[[lights]]\nposition = [3.0, 4.0, 5.0]\ndiffuse = [50.0, 50.0, 50.0]\nattenuation = [1.0, 20.0, 0.0]\n\
+                [[objects]]\nscale = [0.001, 1000.0, 2.0]\n[objects.material]\nshininess = 9000.0\n\
+                [[lights]]\ndirection = [0.0, 0.0, 1.0]\nspecular = [100.0, 0.5, 0.0]\n";
+    let loaded = shading_explorer::scene::parse(text, "edge.toml").expect("a valid scene at its limits");
+    harness.state_mut().set_scene(loaded.clone());
+    for light in [0, 1] {
+        harness.state_mut().selected_light = light;
+        settle(&mut harness);
+        assert_eq!(harness.state().scene, loaded, "light {light} shown: nothing rewritten");
+    }
+    let dir = std::env::temp_dir().join(format!("shading-explorer-edge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("edge.toml");
+    harness.state_mut().file_path = path.display().to_string();
+    harness.get_by_label("Save").click();
+    harness.run();
+    let saved = shading_explorer::scene::load(&path).expect("the saved scene loads");
+    assert_eq!(saved, loaded, "saved with the same numbers");
+    std::fs::remove_dir_all(&dir).ok();
+}

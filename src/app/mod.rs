@@ -231,6 +231,10 @@ impl ExplorerApp {
 
     /// Saves the scene to the file box's path.
     pub fn save_file(&mut self) {
+        if let Err(e) = self.scene.validate() {
+            self.status = format!("not saved: {e}");
+            return;
+        }
         self.status = match scene::save(&self.scene, std::path::Path::new(&self.file_path)) {
             Ok(()) => format!("saved {}", self.file_path),
             Err(e) => format!("cannot save {}: {e}", self.file_path),

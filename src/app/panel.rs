@@ -16,6 +16,12 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     if !app.status.is_empty() {
         ui.colored_label(ui.visuals().warn_fg_color, &app.status);
     }
+    if let Err(e) = app.scene.validate() {
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("not a valid scene: {e} (drawn as the core's contract handles it; saving waits until it is fixed)"),
+        );
+    }
     ui.separator();
     studies_ui(app, ui);
     ui.separator();
@@ -88,42 +94,49 @@ fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     });
 }
 
-fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
+/// A swatch of `color` (each channel clamped to [0, 1]): shown, not edited (egui's picker
+/// popup needs glyphs the shipped font lacks; the numbers beside it edit the value).
+fn swatch(ui: &mut egui::Ui, color: Vec3, tooltip: &str) {
+    let [r, g, b] = color
+        .clamp(Vec3::ZERO, Vec3::ONE)
+        .to_array()
+        .map(|c| (c * 255.0).round() as u8);
+    let (rect, response) = ui.allocate_exact_size(egui::vec2(28.0, 16.0), egui::Sense::hover());
+    ui.painter().rect_filled(rect, 3.0, egui::Color32::from_rgb(r, g, b));
+    ui.painter().rect_stroke(
+        rect,
+        3.0,
+        egui::Stroke::new(1.0, egui::Color32::GRAY),
+        egui::StrokeKind::Inside,
+    );
+    response.on_hover_text(tooltip);
+}
+
+/// R, G and B of `value` as three numbers in [0, `max`] (the validator's range), with a swatch.
+fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, tooltip: &str) {
     ui.horizontal(|ui| {
         let name = ui.label(label);
-        let mut rgb = value.to_array();
-        let mut changed = ui.color_edit_button_rgb(&mut rgb).labelled_by(name.id).changed();
-        for c in &mut rgb {
-            changed |= ui
-                .add(egui::DragValue::new(c).speed(0.005).range(0.0..=1.0).max_decimals(3))
+        name.clone().on_hover_text(tooltip);
+        swatch(ui, *value / value.max_element().max(1.0), tooltip);
+        for (c, channel) in [&mut value.x, &mut value.y, &mut value.z]
+            .into_iter()
+            .zip(["R", "G", "B"])
+        {
+            ui.add(egui::DragValue::new(c).speed(0.005).range(0.0..=max).max_decimals(3))
                 .labelled_by(name.id)
-                .changed();
-        }
-        if changed {
-            *value = Vec3::from(rgb);
+                .on_hover_text(format!("{label} {channel}, in [0, {max}]"));
         }
     });
 }
 
-/// An intensity as a colour and a scalar: I = colour × scale (the scale is the largest channel).
-fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3) {
-    ui.horizontal(|ui| {
-        let mut scale = value.max_element();
-        let mut color = if scale > 0.0 {
-            (*value / scale).to_array()
-        } else {
-            [1.0; 3]
-        };
-        let name = ui.label(label);
-        let picked = ui.color_edit_button_rgb(&mut color).labelled_by(name.id).changed();
-        let scaled = ui
-            .add(egui::Slider::new(&mut scale, 0.0..=10.0).max_decimals(3))
-            .labelled_by(name.id)
-            .changed();
-        if picked || scaled {
-            *value = Vec3::from(color) * scale;
-        }
-    });
+/// A coefficient k in [0, 1] per channel.
+fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str) {
+    channels_ui(ui, label, value, 1.0, tooltip);
+}
+
+/// An intensity I: R, G and B in [0, MAX_INTENSITY], with a swatch of its hue.
+fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str) {
+    channels_ui(ui, label, value, scene::MAX_INTENSITY, tooltip);
 }
 
 fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64) {
@@ -159,8 +172,13 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
         ui.radio_value(&mut scene.viewer, ViewerMode::Local, "local");
         ui.radio_value(&mut scene.viewer, ViewerMode::Infinite, "infinite");
     });
-    intensity_ui(ui, "A (global ambient)", &mut scene.global_ambient);
-    rgb_ui(ui, "background", &mut scene.background);
+    intensity_ui(
+        ui,
+        "A (global ambient)",
+        &mut scene.global_ambient,
+        "A: the global ambient light, added as k_a A to every object",
+    );
+    rgb_ui(ui, "background", &mut scene.background, "the colour where no object is");
     terms_ui(ui, &mut scene.terms);
     ui.horizontal(|ui| {
         let label = ui.label("exposure");
@@ -274,13 +292,25 @@ fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     }
     if let Some(d) = light.direction.as_mut() {
         vec3_ui(ui, "direction (toward the light)", d, 0.02);
-        if *d == Vec3::ZERO {
-            *d = Vec3::Z;
-        }
     }
-    intensity_ui(ui, "I_a", &mut light.ambient);
-    intensity_ui(ui, "I_d", &mut light.diffuse);
-    intensity_ui(ui, "I_s", &mut light.specular);
+    intensity_ui(
+        ui,
+        "I_a",
+        &mut light.ambient,
+        "I_a: ambient intensity, lighting k_a I_a",
+    );
+    intensity_ui(
+        ui,
+        "I_d",
+        &mut light.diffuse,
+        "I_d: diffuse intensity, lighting k_d I_d max(l·n, 0)",
+    );
+    intensity_ui(
+        ui,
+        "I_s",
+        &mut light.specular,
+        "I_s: specular intensity, lighting k_s I_s max(v·r, 0)^α",
+    );
     let mut switches = light.terms.unwrap_or_default();
     ui.horizontal(|ui| {
         ui.label("this light's terms");
@@ -316,44 +346,62 @@ fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
             egui::DragValue::new(&mut abc.x)
                 .prefix("a ")
                 .speed(0.01)
-                .range(0.0..=10.0),
+                .range(0.0..=scene::MAX_ATTENUATION_COEFFICIENT),
         )
         .labelled_by(name);
         ui.add(
             egui::DragValue::new(&mut abc.y)
                 .prefix("b ")
                 .speed(0.005)
-                .range(0.0..=10.0),
+                .range(0.0..=scene::MAX_ATTENUATION_COEFFICIENT),
         )
         .labelled_by(name);
         ui.add(
             egui::DragValue::new(&mut abc.z)
                 .prefix("c ")
                 .speed(0.002)
-                .range(0.0..=10.0),
+                .range(0.0..=scene::MAX_ATTENUATION_COEFFICIENT),
         )
         .labelled_by(name);
     });
-    if *abc == Vec3::ZERO {
-        abc.x = 1e-3;
-    }
     let d_max = (far * 1.5).max(1.0);
-    let points: egui_plot::PlotPoints<'_> = (0..=64)
+    let points: Vec<[f64; 2]> = (0..=64)
         .map(|i| {
             let d = d_max * i as f32 / 64.0;
-            [f64::from(d), f64::from(attenuation(*abc, d).min(2.0))]
+            [f64::from(d), f64::from(attenuation(*abc, d))]
         })
         .collect();
+    // Scaled to the curve's own range from 0, so a flat f = 1 reads as 1.
+    let top = points.iter().map(|p| p[1]).fold(0.0, f64::max).max(1e-6) * 1.15;
+    let near_f = f64::from(attenuation(*abc, near));
+    let far_f = f64::from(attenuation(*abc, far));
     egui_plot::Plot::new("attenuation")
-        .height(90.0)
+        .height(100.0)
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
+        .include_y(0.0)
+        .include_y(top)
+        .include_x(0.0)
+        .include_x(f64::from(d_max))
         .x_axis_label("d")
+        .y_axis_label("f(d)")
         .show(ui, |plot| {
-            plot.line(egui_plot::Line::new("f(d)", points));
-            plot.vline(egui_plot::VLine::new("nearest object", f64::from(near)));
-            plot.vline(egui_plot::VLine::new("farthest object", f64::from(far)));
+            plot.line(egui_plot::Line::new("f(d)", egui_plot::PlotPoints::from(points)));
+            for (name, d, f, anchor) in [
+                ("nearest", near, near_f, egui::Align2::RIGHT_TOP),
+                ("farthest", far, far_f, egui::Align2::LEFT_TOP),
+            ] {
+                plot.vline(egui_plot::VLine::new(format!("{name} object"), f64::from(d)));
+                plot.text(
+                    egui_plot::Text::new(
+                        name,
+                        egui_plot::PlotPoint::new(f64::from(d), top * 0.98),
+                        format!("{name}: f = {f:.2}"),
+                    )
+                    .anchor(anchor),
+                );
+            }
         });
 }
 
@@ -425,8 +473,18 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
             .on_hover_text("At degenerate points also draw what the raw n = dp/du × dp/dv gives (zero or rounding noise) beside the handled limit normal");
     });
     vec3_ui(ui, "translate", &mut object.translate, 0.02);
-    vec3_ui(ui, "scale", &mut object.scale, 0.01);
-    object.scale = object.scale.clamp(Vec3::splat(1e-3), Vec3::splat(1e3));
+    ui.horizontal(|ui| {
+        let name = ui.label("scale");
+        for c in [&mut object.scale.x, &mut object.scale.y, &mut object.scale.z] {
+            ui.add(
+                egui::DragValue::new(c)
+                    .speed(0.01)
+                    .range(scene::MIN_SCALE..=scene::MAX_SCALE)
+                    .max_decimals(3),
+            )
+            .labelled_by(name.id);
+        }
+    });
     vec3_ui(ui, "rotate °", &mut object.rotate_deg, 0.5);
     material_ui(ui, &mut object.material);
 }
@@ -534,12 +592,32 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
         return;
     }
     let before = material;
-    rgb_ui(ui, "k_a", &mut material.ambient);
-    rgb_ui(ui, "k_d", &mut material.diffuse);
-    rgb_ui(ui, "k_s", &mut material.specular);
-    rgb_ui(ui, "emission", &mut material.emission);
+    rgb_ui(
+        ui,
+        "k_a",
+        &mut material.ambient,
+        "k_a: ambient reflection, in k_a I_a and k_a A",
+    );
+    rgb_ui(
+        ui,
+        "k_d",
+        &mut material.diffuse,
+        "k_d: diffuse reflection, in k_d I_d max(l·n, 0)",
+    );
+    rgb_ui(
+        ui,
+        "k_s",
+        &mut material.specular,
+        "k_s: specular reflection, in k_s I_s max(v·r, 0)^α",
+    );
+    rgb_ui(
+        ui,
+        "emission",
+        &mut material.emission,
+        "e: light the surface gives off, added unlit",
+    );
     ui.add(
-        egui::Slider::new(&mut material.shininess, 0.0..=10_000.0)
+        egui::Slider::new(&mut material.shininess, 0.0..=scene::MAX_EXPONENT)
             .logarithmic(true)
             .smallest_positive(0.1)
             .text("α"),
@@ -549,7 +627,7 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
     let ratio_before = ratio;
     ui.add_enabled(
         !linked,
-        egui::Slider::new(&mut material.halfway_exponent, 0.0..=40_000.0)
+        egui::Slider::new(&mut material.halfway_exponent, 0.0..=4.0 * scene::MAX_EXPONENT)
             .logarithmic(true)
             .smallest_positive(0.1)
             .text("β"),

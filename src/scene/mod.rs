@@ -10,8 +10,9 @@ mod validate;
 pub use load::{SceneError, load, parse, save, write_atomically};
 pub use presets::{DEFAULT_PRESET, preset_material, preset_names, red_book_names};
 pub use validate::{
-    FieldError, MAX_COORDINATE, MAX_EXPOSURE, MAX_HALFWAY_RATIO, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION,
-    MIN_EXPOSURE, MIN_HALFWAY_RATIO, MIN_TESSELLATION,
+    FieldError, MAX_ATTENUATION_COEFFICIENT, MAX_COORDINATE, MAX_EXPONENT, MAX_EXPOSURE, MAX_HALFWAY_RATIO,
+    MAX_INTENSITY, MAX_LIGHTS, MAX_OBJECTS, MAX_SCALE, MAX_TESSELLATION, MIN_EXPOSURE, MIN_HALFWAY_RATIO, MIN_SCALE,
+    MIN_TESSELLATION,
 };
 
 use glam::Vec3;

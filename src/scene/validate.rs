@@ -13,11 +13,15 @@ pub const MIN_TESSELLATION: i64 = 2;
 /// Finest fixed tessellation level: a teapot at 128 has about a million triangles.
 pub const MAX_TESSELLATION: i64 = 128;
 /// Largest intensity of a light or of the global ambient.
-const MAX_INTENSITY: f32 = 100.0;
+pub const MAX_INTENSITY: f32 = 100.0;
 /// Largest exponent α (β may go to 4α).
-const MAX_EXPONENT: f32 = 10_000.0;
+pub const MAX_EXPONENT: f32 = 10_000.0;
 /// Largest attenuation coefficient.
-const MAX_ATTENUATION_COEFFICIENT: f32 = 1.0e6;
+pub const MAX_ATTENUATION_COEFFICIENT: f32 = 1.0e6;
+/// Smallest scale along an object's axis.
+pub const MIN_SCALE: f32 = 1e-3;
+/// Largest scale along an object's axis.
+pub const MAX_SCALE: f32 = 1e3;
 /// Largest coordinate of a position.
 pub const MAX_COORDINATE: f32 = 1.0e5;
 
@@ -164,7 +168,7 @@ impl ObjectSpec {
             -MAX_COORDINATE,
             MAX_COORDINATE,
         )?;
-        vector_in(&format!("{path}.scale"), self.scale, 1e-3, 1e3)?;
+        vector_in(&format!("{path}.scale"), self.scale, MIN_SCALE, MAX_SCALE)?;
         vector_in(&format!("{path}.rotate_deg"), self.rotate_deg, -36_000.0, 36_000.0)?;
         if let Tessellation::Level(level) = self.tessellation
             && !(MIN_TESSELLATION..=MAX_TESSELLATION).contains(&level)
