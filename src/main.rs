@@ -34,6 +34,8 @@ enum Command {
     Compare(cli::CompareArgs),
     /// Measure speed against accuracy and draw a chart.
     Chart(cli::ChartArgs),
+    /// Render the failure gallery as one captioned grid.
+    Gallery(cli::GalleryArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +46,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(a)) => cli::bench(a),
         Some(Command::Compare(a)) => cli::compare(a),
         Some(Command::Chart(a)) => cli::chart(a),
+        Some(Command::Gallery(a)) => cli::gallery(a),
         None => shading_explorer::app::run(shading_explorer::app::Options {
             scene: args.scene.clone(),
             screenshot: args.screenshot.clone(),

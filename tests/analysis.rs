@@ -63,8 +63,8 @@ fn grid_cells_run_columns_then_rows_with_captions() {
         [
             "α = 8, model = phong",
             "α = 64, model = phong",
-            "α = 8, model = blinn",
-            "α = 64, model = blinn"
+            "α = 8, model = blinn, β = 32",
+            "α = 64, model = blinn, β = 256"
         ]
     );
     assert_eq!(cells[3].0.model, Model::Blinn);

@@ -271,7 +271,7 @@ fn render_tessellated_sphere_is_close_to_the_core() {
 #[test]
 fn shipped_scenes_load_and_render() {
     let dir = scratch("shipped");
-    for name in ["sphere", "teapot", "redbook-teapots"] {
+    for name in ["sphere", "teapot", "redbook-teapots", "plane", "attenuation"] {
         let path = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("scenes")
             .join(format!("{name}.toml"));
@@ -413,4 +413,60 @@ fn eval_names_the_preset_of_the_object_at_a_pixel() {
         text.contains("material of object 0 (emerald)"),
         "the plate's first teapot is emerald: {text}"
     );
+}
+
+#[test]
+fn plate_labels_are_written_under_each_teapot_and_the_gallery_is_captioned() {
+    let dir = scratch("labels");
+    let plate = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/redbook-teapots.toml");
+    let render_plate = |labels: bool| {
+        let png = dir.join(format!("plate-{labels}.png"));
+        let out = binary()
+            .arg("render")
+            .arg(&plate)
+            .arg("-o")
+            .arg(&png)
+            .args(["--size", "500x600", "--backend", "cpu"])
+            .args(if labels { &["--labels"][..] } else { &[][..] })
+            .output()
+            .expect("runs");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        image::open(&png).expect("a PNG").to_rgba8()
+    };
+    let (plain, labelled) = (render_plate(false), render_plate(true));
+    // Light text in the band under the first teapot (emerald, top left), nowhere else changed
+    // by more than the text's own rows.
+    let scene = scene::load(&plate).expect("shipped");
+    let view = View::new(&scene, 500, 600);
+    let clip = view.clip(scene.objects[0].translate);
+    let (x, y) = (250.0 * (clip.x / clip.w + 1.0), 300.0 * (1.0 - clip.y / clip.w));
+    let changed = |x0: f32, y0: f32, x1: f32, y1: f32| {
+        (y0 as u32..y1 as u32)
+            .flat_map(|py| (x0 as u32..x1 as u32).map(move |px| (px, py)))
+            .filter(|&(px, py)| plain.get_pixel(px, py) != labelled.get_pixel(px, py))
+            .count()
+    };
+    assert!(
+        changed(x - 40.0, y + 15.0, x + 40.0, y + 45.0) > 40,
+        "\"emerald\" is written under it"
+    );
+    assert_eq!(
+        changed(x - 40.0, y - 30.0, x + 40.0, y),
+        0,
+        "the teapot itself is untouched"
+    );
+    let grid = dir.join("gallery.png");
+    let out = binary()
+        .args(["gallery", "--size", "80x60", "--columns", "3", "-o"])
+        .arg(&grid)
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let image = image::open(&grid).expect("a PNG");
+    assert_eq!(
+        (image.width(), image.height()),
+        (240, 30 + 3 * (60 + 24)),
+        "3 × 3 cases, captioned"
+    );
+    std::fs::remove_dir_all(dir).ok();
 }

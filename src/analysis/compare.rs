@@ -116,6 +116,22 @@ fn caption(varies: &[&Vary], values: &[&str]) -> String {
         .join(", ")
 }
 
+/// For a Blinn cell where α varies, the β its picture used (", β = 32"): β follows α, so the
+/// caption's α alone would not say which exponent shaped the highlight.
+fn exponent_used(cell: &Scene, applied: &[&Vary]) -> String {
+    if cell.model != crate::shading::Model::Blinn {
+        return String::new();
+    }
+    applied
+        .iter()
+        .filter_map(|v| {
+            let index = v.key.strip_prefix("objects[")?.strip_suffix("].material.shininess")?;
+            let index: usize = index.parse().ok()?;
+            (index < cell.objects.len()).then(|| format!(", β = {}", cell.material(index).halfway_exponent))
+        })
+        .collect()
+}
+
 /// The fixed parameters of the title line: the scene-wide settings not varied.
 fn title(scene: &Scene, name: &str, varies: &[Vary]) -> String {
     let settings = [
@@ -152,7 +168,8 @@ pub fn cells(scene: &Scene, varies: &[Vary]) -> Result<(usize, Vec<(Scene, Strin
                 applied.push(r);
                 values.push(value.as_str());
             }
-            out.push((cell, caption(&applied, &values)));
+            let caption = caption(&applied, &values) + &exponent_used(&cell, &applied);
+            out.push((cell, caption));
         }
     }
     Ok((columns.values.len(), out))
@@ -209,4 +226,32 @@ pub fn grid_image(
 #[must_use]
 pub fn heading(scene: &Scene, name: &str, varies: &[Vary]) -> String {
     title(scene, name, varies)
+}
+
+/// Writes each object's material name (its preset, else "object N") centred under it on
+/// `image`, a render of `scene` at the image's size: the plate's captions.
+pub fn label_objects(image: &mut image::RgbaImage, scene: &Scene) {
+    let (w, h) = image.dimensions();
+    let view = crate::render::View::new(scene, w, h);
+    let mut canvas = image::DynamicImage::ImageRgba8(image.clone()).to_rgb8();
+    let px = 12.0;
+    for (index, object) in scene.objects.iter().enumerate() {
+        let clip = view.clip(object.translate);
+        if clip.w <= 0.0 {
+            continue;
+        }
+        let (x, y) = (
+            0.5 * (clip.x / clip.w + 1.0) * w as f32,
+            0.5 * (1.0 - clip.y / clip.w) * h as f32,
+        );
+        let below = view.projected_radius(object.translate, 0.55 * object.scale.y);
+        let name = object
+            .material
+            .preset
+            .as_ref()
+            .map_or_else(|| format!("object {index}"), |p| p.replace('_', " "));
+        let left = x - 0.5 * font::text_width(&name, px);
+        font::draw_text(&mut canvas, &name, (left, y + below), px, [230, 230, 230]);
+    }
+    *image = image::DynamicImage::ImageRgb8(canvas).to_rgba8();
 }

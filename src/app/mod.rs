@@ -16,7 +16,7 @@ use glam::Vec3;
 
 use crate::scene::{self, Scene};
 pub use ab::{AbMode, AbView, BSource, b_scene};
-pub use studies::{CompareWindow, GALLERY, SpeedWindow, explanation, gallery_scene};
+pub use studies::{CompareWindow, SpeedWindow};
 pub use viewport::{Quality, SETTLE, Viewport};
 
 /// Key under which the scene is persisted (as scene-file TOML).

@@ -62,17 +62,17 @@ fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         egui::ComboBox::from_label("failure gallery")
             .selected_text("choose a case")
             .show_ui(ui, |ui| {
-                for (i, (name, _)) in super::GALLERY.iter().enumerate() {
+                for (i, (name, _)) in scene::GALLERY.iter().enumerate() {
                     if ui.selectable_label(false, *name).clicked() {
                         chosen = Some(i);
                     }
                 }
             });
         if let Some(i) = chosen {
-            match super::gallery_scene(i) {
+            match scene::gallery_scene(i) {
                 Ok(scene) => {
                     app.set_scene(scene);
-                    app.explanation = super::explanation(super::GALLERY[i].1).to_owned();
+                    app.explanation = scene::explanation(scene::GALLERY[i].1).to_owned();
                 }
                 Err(e) => app.status = e,
             }

@@ -4,12 +4,14 @@ mod bench;
 mod chart;
 mod compare;
 mod eval;
+mod gallery;
 mod render;
 
 pub use bench::{BenchArgs, bench};
 pub use chart::{ChartArgs, ChartKind, chart};
 pub use compare::{CompareArgs, compare};
 pub use eval::{EvalArgs, Probe, eval, to_text};
+pub use gallery::{GalleryArgs, gallery};
 pub use render::{Backend, RenderArgs, open_gpu, render, render_image, write_png};
 
 use std::path::Path;

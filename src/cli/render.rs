@@ -35,6 +35,9 @@ pub struct RenderArgs {
     /// Multisample anti-aliasing on the GPU (off by default, so pixels compare with the CPU's).
     #[arg(long)]
     pub msaa: bool,
+    /// Write each object's material name (its preset) under it, as the Red Book plate does.
+    #[arg(long)]
+    pub labels: bool,
 }
 
 /// Renders and writes the PNG; nothing is written on failure.
@@ -56,7 +59,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
         Some(gpu) if args.msaa => Some(Offscreen::with_samples(gpu.context, 4)),
         other => other,
     };
-    let (image, backend) = match gpu {
+    let (mut image, backend) = match gpu {
         Some(mut gpu) => (
             gpu.render(&scene, width, height)?,
             format!("gpu: {}", gpu.context.describe()),
@@ -70,6 +73,9 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
             (cpu_render(&scene, width, height, spheres).to_image(), "cpu".to_owned())
         }
     };
+    if args.labels {
+        crate::analysis::compare::label_objects(&mut image, &scene);
+    }
     write_png(&image, &args.output)?;
     Ok(format!("wrote {} ({width}x{height}, {backend})", args.output.display()))
 }

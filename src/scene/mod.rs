@@ -3,10 +3,12 @@
 //! Every field has a default, so a file names only what it changes; unknown keys are errors.
 //! [`load`] reads and validates a file; [`Scene::to_toml`] writes one back.
 
+mod gallery;
 mod load;
 mod presets;
 mod validate;
 
+pub use gallery::{GALLERY, explanation, gallery_scene};
 pub use load::{SceneError, load, parse, save, write_atomically};
 pub use presets::{DEFAULT_PRESET, preset_material, preset_names, red_book_names};
 pub use validate::{

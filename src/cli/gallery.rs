@@ -1,0 +1,49 @@
+//! `gallery`: the failure cases in one grid, each captioned with its name.
+
+use std::path::PathBuf;
+
+use super::{Backend, open_gpu, parse_size, render_image};
+use crate::analysis::compare::grid_image;
+use crate::scene::{GALLERY, gallery_scene};
+
+/// Arguments of `gallery`.
+#[derive(Debug, clap::Args)]
+pub struct GalleryArgs {
+    /// Output PNG file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Size of each cell, WxH.
+    #[arg(long, value_parser = parse_size, default_value = "240x180")]
+    pub size: (u32, u32),
+    /// Cells per row, 1 to 9.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=9))]
+    pub columns: u32,
+    /// Renderer [default: gpu, falling back to cpu].
+    #[arg(long, value_enum)]
+    pub backend: Option<Backend>,
+}
+
+/// Renders every case of the app's failure gallery and writes the captioned grid; nothing is
+/// written on failure.
+pub fn gallery(args: &GalleryArgs) -> anyhow::Result<String> {
+    let scenes = (0..GALLERY.len())
+        .map(gallery_scene)
+        .collect::<Result<Vec<_>, String>>()
+        .map_err(anyhow::Error::msg)?;
+    let mut gpu = open_gpu(args.backend)?;
+    let (w, h) = args.size;
+    let images = scenes
+        .iter()
+        .map(|scene| render_image(gpu.as_mut(), scene, w, h))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let captions: Vec<String> = GALLERY.iter().map(|(name, _)| (*name).to_owned()).collect();
+    let grid = grid_image(
+        &images,
+        &captions,
+        args.columns as usize,
+        "Where methods fail: the failure gallery",
+    )
+    .map_err(anyhow::Error::msg)?;
+    super::write_png(&image::DynamicImage::ImageRgb8(grid).to_rgba8(), &args.output)?;
+    Ok(format!("wrote {} ({} cases)", args.output.display(), images.len()))
+}
