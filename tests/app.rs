@@ -186,6 +186,10 @@ fn clicking_the_view_inspects_the_surface_point() {
     harness.get_by_label_contains("object 0 (gold), Blinn model, Lecture convention");
     harness.get_by_label_contains("  R: ");
     harness.get_by_label_contains("-> 8-bit (");
+    // The vectors, in the colours of their arrows: n and v, then l, r and h of the light.
+    for name in ["n = (", "v = (", "l = (", "r = (", "h = ("] {
+        harness.get_by_label_contains(name);
+    }
     // The overlay's arrows start where the point projects: back at the click.
     let app = harness.state();
     let viewport = app.viewport.as_ref().expect("viewport");

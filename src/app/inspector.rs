@@ -118,6 +118,64 @@ fn light_lines(
     lines
 }
 
+/// The lecture's vectors at the point, as the overlay draws them: (kind, name, vector) for n
+/// and v, then l, r and h per light (numbered when there are several); `None` where undefined.
+#[must_use]
+pub fn vectors(breakdown: &Breakdown) -> Vec<(VectorKind, String, Option<Vec3>)> {
+    let first = breakdown.lights.first();
+    let mut out = vec![
+        (VectorKind::N, "n".to_owned(), first.and_then(|t| t.n)),
+        (VectorKind::V, "v".to_owned(), first.and_then(|t| t.v)),
+    ];
+    let several = breakdown.lights.len() > 1;
+    for (k, t) in breakdown.lights.iter().enumerate() {
+        let index = if several { k.to_string() } else { String::new() };
+        out.push((VectorKind::L, format!("l{index}"), t.l));
+        out.push((VectorKind::R, format!("r{index}"), t.r));
+        out.push((VectorKind::H, format!("h{index}"), t.h));
+    }
+    out
+}
+
+/// Which of the lecture's vectors a row or an arrow shows (each has one colour, the same in the
+/// overlay and the inspector).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VectorKind {
+    /// The normal n.
+    N,
+    /// Toward the viewer, v.
+    V,
+    /// Toward a light, l.
+    L,
+    /// The mirror reflection r of l.
+    R,
+    /// The halfway vector h.
+    H,
+}
+
+impl VectorKind {
+    /// The colour of this vector's arrow and table row.
+    #[must_use]
+    pub fn color(self) -> egui::Color32 {
+        match self {
+            VectorKind::N => egui::Color32::WHITE,
+            VectorKind::V => egui::Color32::from_rgb(90, 220, 255),
+            VectorKind::L => egui::Color32::from_rgb(255, 220, 60),
+            VectorKind::R => egui::Color32::from_rgb(255, 110, 220),
+            VectorKind::H => egui::Color32::from_rgb(110, 240, 110),
+        }
+    }
+}
+
+/// A vector with 4 significant digits per component, or "undefined".
+#[must_use]
+pub fn vector_text(v: Option<Vec3>) -> String {
+    v.map_or_else(
+        || "undefined".to_owned(),
+        |v| format!("({}, {}, {})", short(v.x), short(v.y), short(v.z)),
+    )
+}
+
 /// The whole table: emission and global ambient, every light, and the sum with its 8-bit colour.
 #[must_use]
 pub fn table(

@@ -327,7 +327,10 @@ impl ExplorerApp {
                 };
                 egui::pos2(x.max(rect.left()), rect.top() + 8.0)
             });
-        let Some(Inspection { text, table, .. }) = &self.inspection else {
+        let Some(Inspection {
+            text, table, breakdown, ..
+        }) = &self.inspection
+        else {
             return;
         };
         let mut open = true;
@@ -342,6 +345,13 @@ impl ExplorerApp {
         window.show(ctx, |ui| {
             ui.label("The lighting model at the clicked point (click the view to move it)");
             egui::ScrollArea::vertical().show(ui, |ui| {
+                for (kind, name, vector) in inspector::vectors(breakdown) {
+                    ui.label(
+                        egui::RichText::new(format!("{name} = {}", inspector::vector_text(vector)))
+                            .monospace()
+                            .color(kind.color()),
+                    );
+                }
                 for line in table {
                     ui.monospace(line.as_str());
                 }
@@ -387,20 +397,10 @@ impl ExplorerApp {
             );
         };
         painter.circle_filled(at, 4.0, egui::Color32::WHITE);
-        let lights = &inspection.breakdown.lights;
-        let first = lights.first();
-        arrow(first.and_then(|t| t.n), "n", egui::Color32::WHITE);
-        arrow(first.and_then(|t| t.v), "v", egui::Color32::from_rgb(90, 220, 255));
-        for (k, terms) in lights.iter().enumerate() {
-            let index = if lights.len() > 1 {
-                format!("{k}")
-            } else {
-                String::new()
-            };
-            arrow(terms.l, &format!("l{index}"), egui::Color32::from_rgb(255, 220, 60));
-            arrow(terms.r, &format!("r{index}"), egui::Color32::from_rgb(255, 110, 220));
-            arrow(terms.h, &format!("h{index}"), egui::Color32::from_rgb(110, 240, 110));
+        for (kind, name, vector) in inspector::vectors(&inspection.breakdown) {
+            arrow(vector, &name, kind.color());
         }
+        let first = inspection.breakdown.lights.first();
         if let Some(t) = first {
             let degrees = |cosine: Option<f32>| cosine.map(|c| c.clamp(-1.0, 1.0).acos().to_degrees());
             let text = match (degrees(t.v_dot_r), degrees(t.n_dot_h)) {
