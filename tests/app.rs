@@ -555,3 +555,65 @@ fn showing_a_loaded_scene_never_changes_its_values() {
     assert_eq!(saved, loaded, "saved with the same numbers");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The 8-bit colour the core gives for the surface under pixel (x, y) of the viewport's view.
+fn core_pixel(
+    scene: &shading_explorer::scene::Scene,
+    view: &shading_explorer::render::View,
+    x: u32,
+    y: u32,
+) -> Option<[u8; 4]> {
+    let (object, position, normal) = shading_explorer::render::pick(scene, view, x as f32 + 0.5, y as f32 + 0.5)?;
+    let lights = scene.lights();
+    let lighting = scene.lighting(&lights);
+    let color = shading_explorer::shading::shade(&lighting, &scene.material(object), position, normal);
+    Some(shading_explorer::render::to_rgba8(scene.displayed(color)))
+}
+
+#[test]
+fn switching_the_specular_term_off_changes_the_pixels_as_the_core_predicts() {
+    let Some(mut harness) = harness() else { return };
+    // The sphere alone, so picking (which builds the meshes) stays cheap.
+    harness.state_mut().scene.objects.truncate(1);
+    settle(&mut harness);
+    let with = harness.state().scene.clone();
+    let viewport = harness.state().viewport.as_ref().expect("viewport");
+    let (rect, view) = (viewport.rect().expect("laid out"), *viewport.view().expect("laid out"));
+    let mut without = with.clone();
+    without.terms.specular = false;
+    // The view pixel where the core says the switch matters most.
+    let (mut best, mut gap) = ((0, 0), 0);
+    for y in (0..view.height).step_by(8) {
+        for x in (0..view.width).step_by(8) {
+            if let (Some(a), Some(b)) = (core_pixel(&with, &view, x, y), core_pixel(&without, &view, x, y)) {
+                let d = (0..3).map(|k| a[k].abs_diff(b[k])).max().unwrap_or(0);
+                if d > gap {
+                    (best, gap) = ((x, y), d);
+                }
+            }
+        }
+    }
+    assert!(gap > 40, "the highlight is worth {gap} steps");
+    let on_screen = |image: &image::RgbaImage| {
+        image
+            .get_pixel(rect.min.x.ceil() as u32 + best.0, rect.min.y.ceil() as u32 + best.1)
+            .0
+    };
+    let before = harness.render().expect("the harness renders");
+    harness
+        .get_all_by_label("specular")
+        .next()
+        .expect("the scene's term switch")
+        .click();
+    settle(&mut harness);
+    assert_eq!(harness.state().scene, without, "only the specular switch changed");
+    let after = harness.render().expect("the harness renders");
+    for (image, scene, what) in [(&before, &with, "specular on"), (&after, &without, "specular off")] {
+        let (shown, core) = (
+            on_screen(image),
+            core_pixel(scene, &view, best.0, best.1).expect("on the surface"),
+        );
+        let d = (0..3).map(|k| shown[k].abs_diff(core[k])).max().unwrap_or(0);
+        assert!(d <= 3, "{what}: shown {shown:?}, core {core:?}");
+    }
+}
