@@ -1,5 +1,6 @@
 //! The `shading-explorer` command: a thin layer over the library.
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -38,6 +39,23 @@ enum Command {
     Gallery(cli::GalleryArgs),
 }
 
+/// Prints a command's result. A closed pipe (`| head`) ends quietly, as Unix tools do; any
+/// other failure (a full disk) is one line on stderr and a failing exit status.
+fn print_result(text: &str) -> ExitCode {
+    if text.is_empty() {
+        return ExitCode::SUCCESS;
+    }
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: cannot write to standard output: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let args = Cli::parse();
     let result = match &args.command {
@@ -56,12 +74,7 @@ fn main() -> ExitCode {
         .map(|()| String::new()),
     };
     match result {
-        Ok(text) => {
-            if !text.is_empty() {
-                println!("{text}");
-            }
-            ExitCode::SUCCESS
-        }
+        Ok(text) => print_result(&text),
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE

@@ -470,3 +470,25 @@ fn plate_labels_are_written_under_each_teapot_and_the_gallery_is_captioned() {
     );
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn a_closed_pipe_ends_quietly_and_a_full_disk_is_one_line() {
+    let eval = || {
+        let mut command = binary();
+        command.args(["eval", "--position", "0,0,1", "--normal", "0,0,1"]);
+        command
+    };
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let out = eval().stdout(writer).stderr(std::process::Stdio::piped()).output().expect("runs");
+    assert!(out.status.success(), "closed pipe: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "closed pipe: {}", String::from_utf8_lossy(&out.stderr));
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return eprintln!("skipping the full-disk half: no /dev/full here");
+    };
+    let out = eval().stdout(full).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("cannot write to standard output"), "{stderr}");
+}
