@@ -492,3 +492,24 @@ fn a_closed_pipe_ends_quietly_and_a_full_disk_is_one_line() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.contains("cannot write to standard output"), "{stderr}");
 }
+
+#[test]
+fn a_screenshot_of_a_scene_that_cannot_be_read_fails_with_the_load_error() {
+    let dir = scratch("screenshot-missing");
+    let shot = dir.join("shot.png");
+    let broken = write(&dir, "broken.toml", "model = \"gouraud\"\n");
+    for scene in [dir.join("missing.toml"), broken] {
+        let out = binary()
+            .arg("--scene")
+            .arg(&scene)
+            .arg("--screenshot")
+            .arg(&shot)
+            .output()
+            .expect("runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains(&*scene.file_name().expect("a file").to_string_lossy()), "{stderr}");
+        assert!(!shot.exists(), "no screenshot of the default scene");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -486,6 +486,13 @@ fn display_available() -> bool {
 
 /// Opens the window; returns an error (for one line on stderr) when there is no display.
 pub fn run(options: Options) -> anyhow::Result<()> {
+    // A screenshot is a script's request: a scene that cannot be read fails it, rather than
+    // a picture of the default scene (the window itself shows the note instead).
+    if options.screenshot.is_some()
+        && let Some(path) = &options.scene
+    {
+        scene::load(path)?;
+    }
     if !display_available() {
         anyhow::bail!(
             "no display (DISPLAY is not set); render images without a window with `shading-explorer render SCENE -o OUT.png`"
@@ -507,7 +514,11 @@ pub fn run(options: Options) -> anyhow::Result<()> {
         Box::new(move |cc| Ok(Box::new(ExplorerApp::new(cc, options)))),
     )
     .map_err(|e| {
-        anyhow::anyhow!("cannot open the window: {e}; `shading-explorer render SCENE -o OUT.png` works without one")
+        anyhow::anyhow!(
+            "cannot open the window: {e}; the app draws with Vulkan, so a driver must be installed \
+             (without a GPU, Mesa's lavapipe: `apt-get install mesa-vulkan-drivers`); \
+             `shading-explorer render SCENE -o OUT.png` works without a window"
+        )
     })?;
     if failed.load(std::sync::atomic::Ordering::Relaxed) {
         anyhow::bail!("the screenshot was not written");
