@@ -5,6 +5,7 @@ pub mod analysis;
 pub mod app;
 pub mod cli;
 pub mod geometry;
+pub mod io;
 pub mod render;
 pub mod scene;
 pub mod shading;

@@ -480,9 +480,21 @@ fn a_closed_pipe_ends_quietly_and_a_full_disk_is_one_line() {
     };
     let (reader, writer) = std::io::pipe().expect("a pipe");
     drop(reader);
-    let out = eval().stdout(writer).stderr(std::process::Stdio::piped()).output().expect("runs");
-    assert!(out.status.success(), "closed pipe: {}", String::from_utf8_lossy(&out.stderr));
-    assert!(out.stderr.is_empty(), "closed pipe: {}", String::from_utf8_lossy(&out.stderr));
+    let out = eval()
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "closed pipe: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "closed pipe: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
         return eprintln!("skipping the full-disk half: no /dev/full here");
     };
@@ -508,8 +520,75 @@ fn a_screenshot_of_a_scene_that_cannot_be_read_fails_with_the_load_error() {
             .expect("runs");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{stderr}");
-        assert!(stderr.contains(&*scene.file_name().expect("a file").to_string_lossy()), "{stderr}");
+        assert!(
+            stderr.contains(&*scene.file_name().expect("a file").to_string_lossy()),
+            "{stderr}"
+        );
         assert!(!shot.exists(), "no screenshot of the default scene");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn chart_writes_both_files_or_neither_and_refuses_a_scene_it_would_ignore() {
+    let dir = scratch("chart-files");
+    let chart = |extra: &[&str]| binary().arg("chart").args(extra).output().expect("runs");
+    let png = dir.join("c.png");
+    let missing = dir.join("no-such-dir").join("c.csv");
+    let out = chart(&[
+        "--kind",
+        "normals",
+        "-o",
+        png.to_str().expect("utf-8"),
+        "--csv",
+        missing.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("c.csv"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!png.exists(), "no chart without its CSV");
+    let out = chart(&[
+        "--kind",
+        "normals",
+        "-o",
+        png.to_str().expect("utf-8"),
+        "--csv",
+        png.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("both name"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!png.exists());
+    let out = chart(&[
+        "scenes/missing.toml",
+        "--kind",
+        "beta",
+        "-o",
+        png.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "a scene the beta study would ignore");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("reads no scene"));
+    #[cfg(unix)]
+    {
+        // Through a link: the target gets the chart, the link stays a link.
+        let (target, link) = (dir.join("real.png"), dir.join("link.png"));
+        std::fs::write(&target, "old").expect("writable");
+        std::os::unix::fs::symlink(&target, &link).expect("a link");
+        let out = chart(&["--kind", "normals", "-o", link.to_str().expect("utf-8")]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .expect("there")
+                .file_type()
+                .is_symlink()
+        );
+        assert!(image::open(&target).is_ok(), "the link's target holds the chart");
     }
     std::fs::remove_dir_all(dir).ok();
 }

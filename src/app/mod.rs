@@ -248,7 +248,7 @@ impl ExplorerApp {
             .as_mut()
             .ok_or_else(|| anyhow::anyhow!("no GPU viewport to capture"))?;
         let image = viewport.capture(&self.scene)?;
-        crate::cli::write_png(&image, path)
+        crate::io::write_png(&image, path)
     }
 
     /// The specular lobe window, for the selected object's material.

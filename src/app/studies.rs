@@ -55,7 +55,7 @@ impl CompareWindow {
                     if ui.add_enabled(self.grid.is_some(), egui::Button::new("Save")).clicked()
                         && let Some((grid, _)) = &self.grid
                     {
-                        self.message = match crate::cli::write_png(grid, std::path::Path::new(&self.path)) {
+                        self.message = match crate::io::write_png(grid, std::path::Path::new(&self.path)) {
                             Ok(()) => format!("wrote {}", self.path),
                             Err(e) => format!("{e:#}"),
                         };

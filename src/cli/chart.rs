@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::{Backend, open_gpu, parse_size, scene_or_default, write_png};
+use super::{Backend, open_gpu, parse_size, scene_or_default};
 use crate::analysis::chart::{Setup, measure_scene, methods_chart, to_csv};
 use crate::analysis::studies;
 use crate::scene::Shape;
@@ -63,6 +63,13 @@ const CHART_SIZE: (u32, u32) = (960, 640);
 
 /// Measures and draws the chart; writes the PNG (and CSV) only when everything worked.
 pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
+    if args.scene.is_some() && matches!(args.kind, ChartKind::Beta | ChartKind::Normals | ChartKind::Gouraud) {
+        anyhow::bail!(
+            "--kind {} measures the lecture's own unit-sphere study and reads no scene; leave the scene out \
+             (the methods and lobe charts read one)",
+            format!("{:?}", args.kind).to_lowercase()
+        );
+    }
     let (image, csv) = match args.kind {
         ChartKind::Methods => {
             let scene = scene_or_default(args.scene.as_deref())?;
@@ -101,10 +108,23 @@ pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
             studies::lobe_chart(&scene.material(0), args.light_angle, CHART_SIZE).map_err(anyhow::Error::msg)?
         }
     };
-    write_png(&image::DynamicImage::ImageRgb8(image).to_rgba8(), &args.output)?;
-    if let Some(path) = &args.csv {
-        crate::scene::write_atomically(path, csv.as_bytes())
-            .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    // Both files are written in full beside their places first, then put in place, so a CSV
+    // that cannot be written leaves no chart behind (and the reverse).
+    let png = crate::io::png_bytes(&image::DynamicImage::ImageRgb8(image).to_rgba8())?;
+    let chart = crate::io::stage(&args.output, &png).map_err(|e| crate::io::cannot_write(&args.output, &e))?;
+    let csv = match &args.csv {
+        Some(path) => {
+            let staged = crate::io::stage(path, csv.as_bytes()).map_err(|e| crate::io::cannot_write(path, &e))?;
+            if staged.destination() == chart.destination() {
+                anyhow::bail!("-o and --csv both name {}; give them different files", path.display());
+            }
+            Some((staged, path))
+        }
+        None => None,
+    };
+    chart.commit().map_err(|e| crate::io::cannot_write(&args.output, &e))?;
+    if let Some((staged, path)) = csv {
+        staged.commit().map_err(|e| crate::io::cannot_write(path, &e))?;
     }
     Ok(format!("wrote {}", args.output.display()))
 }

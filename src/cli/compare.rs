@@ -43,6 +43,6 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<String> {
     let grid =
         grid_image(&images, &captions, columns, &heading(&scene, &name, &args.vary)).map_err(anyhow::Error::msg)?;
     let rgba = image::DynamicImage::ImageRgb8(grid).to_rgba8();
-    super::write_png(&rgba, &args.output)?;
+    crate::io::write_png(&rgba, &args.output)?;
     Ok(format!("wrote {} ({} cells)", args.output.display(), images.len()))
 }

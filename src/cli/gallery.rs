@@ -44,6 +44,6 @@ pub fn gallery(args: &GalleryArgs) -> anyhow::Result<String> {
         "Where methods fail: the failure gallery",
     )
     .map_err(anyhow::Error::msg)?;
-    super::write_png(&image::DynamicImage::ImageRgb8(grid).to_rgba8(), &args.output)?;
+    crate::io::write_png(&image::DynamicImage::ImageRgb8(grid).to_rgba8(), &args.output)?;
     Ok(format!("wrote {} ({} cases)", args.output.display(), images.len()))
 }

@@ -12,7 +12,7 @@ pub use chart::{ChartArgs, ChartKind, chart};
 pub use compare::{CompareArgs, compare};
 pub use eval::{EvalArgs, Probe, eval, to_text};
 pub use gallery::{GalleryArgs, gallery};
-pub use render::{Backend, RenderArgs, open_gpu, render, render_image, write_png};
+pub use render::{Backend, RenderArgs, open_gpu, render, render_image};
 
 use std::path::Path;
 

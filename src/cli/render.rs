@@ -76,7 +76,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     if args.labels {
         crate::analysis::compare::label_objects(&mut image, &scene);
     }
-    write_png(&image, &args.output)?;
+    crate::io::write_png(&image, &args.output)?;
     Ok(format!("wrote {} ({width}x{height}, {backend})", args.output.display()))
 }
 
@@ -107,13 +107,4 @@ pub fn render_image(
         Some(gpu) => gpu.render(scene, width, height)?,
         None => cpu_render(scene, width, height, SphereMode::Tessellated).to_image(),
     })
-}
-
-/// Encodes `image` as PNG and writes it through a temporary file and a rename.
-pub fn write_png(image: &image::RgbaImage, path: &std::path::Path) -> anyhow::Result<()> {
-    let mut bytes = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| anyhow::anyhow!("cannot encode the PNG: {e}"))?;
-    crate::scene::write_atomically(path, &bytes).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))
 }

@@ -71,19 +71,7 @@ pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
 /// Writes `scene` to `path` through a temporary file and a rename, so a failed write never
 /// leaves a half-written file where a good one was.
 pub fn save(scene: &Scene, path: &Path) -> std::io::Result<()> {
-    write_atomically(path, scene.to_toml().as_bytes())
-}
-
-/// Writes `bytes` to a temporary file beside `path`, then renames it over `path`.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut temporary = path.as_os_str().to_owned();
-    temporary.push(format!(".tmp{}", std::process::id()));
-    let temporary = std::path::PathBuf::from(temporary);
-    std::fs::write(&temporary, bytes)
-        .and_then(|()| std::fs::rename(&temporary, path))
-        .inspect_err(|_| {
-            std::fs::remove_file(&temporary).ok();
-        })
+    crate::io::write_atomically(path, scene.to_toml().as_bytes())
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.
