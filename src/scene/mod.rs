@@ -73,15 +73,32 @@ pub enum Projection {
     Orthographic,
 }
 
+/// A vector of the file: exactly three numbers `[x, y, z]` (glam's own reading would take the
+/// first three of a longer array and drop the rest).
+fn three_numbers<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Vec3, D::Error> {
+    let numbers = Vec::<f32>::deserialize(deserializer)?;
+    <[f32; 3]>::try_from(numbers.as_slice())
+        .map(Vec3::from)
+        .map_err(|_| serde::de::Error::invalid_length(numbers.len(), &"exactly three numbers [x, y, z]"))
+}
+
+/// An optional vector of the file (absent: `None`; see [`three_numbers`]).
+fn some_three_numbers<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Option<Vec3>, D::Error> {
+    three_numbers(deserializer).map(Some)
+}
+
 /// A look-at camera.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Camera {
     /// Eye position.
+    #[serde(deserialize_with = "three_numbers")]
     pub eye: Vec3,
     /// Point looked at.
+    #[serde(deserialize_with = "three_numbers")]
     pub target: Vec3,
     /// Up direction (not parallel to the view direction).
+    #[serde(deserialize_with = "three_numbers")]
     pub up: Vec3,
     /// Perspective or orthographic.
     pub projection: Projection,
@@ -167,17 +184,23 @@ impl Default for LightTermSwitches {
 pub struct LightSpec {
     /// Position of a point light.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "some_three_numbers")]
     pub position: Option<Vec3>,
     /// Direction toward a light at infinity.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "some_three_numbers")]
     pub direction: Option<Vec3>,
     /// I_a.
+    #[serde(deserialize_with = "three_numbers")]
     pub ambient: Vec3,
     /// I_d.
+    #[serde(deserialize_with = "three_numbers")]
     pub diffuse: Vec3,
     /// I_s.
+    #[serde(deserialize_with = "three_numbers")]
     pub specular: Vec3,
     /// (a, b, c) of f(d) = 1/(a + b d + c d²).
+    #[serde(deserialize_with = "three_numbers")]
     pub attenuation: Vec3,
     /// Which of this light's terms are lit (all when absent).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -309,15 +332,19 @@ pub struct MaterialSpec {
     pub preset: Option<String>,
     /// k_a.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "some_three_numbers")]
     pub ambient: Option<Vec3>,
     /// k_d.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "some_three_numbers")]
     pub diffuse: Option<Vec3>,
     /// k_s.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "some_three_numbers")]
     pub specular: Option<Vec3>,
     /// Emission.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(deserialize_with = "some_three_numbers")]
     pub emission: Option<Vec3>,
     /// α.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -380,10 +407,13 @@ pub struct ObjectSpec {
     /// Sphere or teapot.
     pub shape: Shape,
     /// Translation.
+    #[serde(deserialize_with = "three_numbers")]
     pub translate: Vec3,
     /// Scale along the object's axes, each in [0.001, 1000].
+    #[serde(deserialize_with = "three_numbers")]
     pub scale: Vec3,
     /// Rotation about x, then y, then z, in degrees.
+    #[serde(deserialize_with = "three_numbers")]
     pub rotate_deg: Vec3,
     /// `"auto"` or a level.
     pub tessellation: Tessellation,
@@ -455,8 +485,10 @@ pub struct Scene {
     /// Local or infinite viewer.
     pub viewer: ViewerMode,
     /// Background colour.
+    #[serde(deserialize_with = "three_numbers")]
     pub background: Vec3,
     /// Global ambient light A.
+    #[serde(deserialize_with = "three_numbers")]
     pub global_ambient: Vec3,
     /// The camera.
     pub camera: Camera,

@@ -286,3 +286,33 @@ fn the_shipped_plane_loads_and_normal_methods_follow_the_shape() {
         "{error}"
     );
 }
+
+#[test]
+fn a_vector_is_exactly_three_numbers() {
+    for (text, expected) in [
+        (
+            "background = [0.1, 0.2, 0.3, 0.4]\n",
+            "invalid length 4, expected exactly three numbers",
+        ),
+        (
+            "background = [0.1, 0.2]\n",
+            "invalid length 2, expected exactly three numbers",
+        ),
+        ("background = [0.1, 0.2, 0.3, \"junk\", {a = 1}]\n", "invalid type"),
+        ("[[lights]]\nposition = [1.0, 2.0, 3.0, 4.0]\n", "invalid length 4"),
+        ("[[objects]]\n[objects.material]\ndiffuse = [0.5]\n", "invalid length 1"),
+    ] {
+        let error = parse_err(text).to_string();
+        assert!(
+            error.contains(expected) && error.starts_with("test.toml:"),
+            "{text}: {error}"
+        );
+    }
+    let scene = parse(
+        "background = [0.1, 0.2, 0.3]\n[[lights]]\nposition = [1.0, 2.0, 3.0]\n",
+        "t.toml",
+    )
+    .expect("valid");
+    assert_eq!(scene.background, Vec3::new(0.1, 0.2, 0.3));
+    assert_eq!(scene.lights[0].position, Some(Vec3::new(1.0, 2.0, 3.0)));
+}
