@@ -250,3 +250,31 @@ fn specular_lobes_follow_the_lecture_formulas() {
     );
     assert_eq!(best_beta_for_light(0.0, 10.0), 0.0, "flat lobes at α = 0");
 }
+
+#[test]
+fn vary_refuses_keys_that_name_no_value_and_speaks_of_fields() {
+    let scene = shipped("sphere.toml");
+    for key in ["objects[0]", "objects", "camera", "objects[0].material", "lights"] {
+        let error = with_value(&scene, key, "1").expect_err("not a value");
+        assert!(error.contains("is a whole table, not a value"), "{key}: {error}");
+    }
+    let error = with_value(&scene, "model", "wrong").expect_err("not a model");
+    assert_eq!(
+        error,
+        "--vary model=wrong: model: unknown variant `wrong`, expected `phong` or `blinn`"
+    );
+    let error = with_value(&scene, "objects[0].material.shininess", "-3").expect_err("out of range");
+    assert!(
+        error.starts_with("--vary objects[0].material.shininess=-3: objects[0].material.shininess: -3 is outside"),
+        "{error}"
+    );
+    // Commas inside quotes or brackets belong to one value.
+    let vary: Vary = r#"objects[0].material.preset="a,b",'c,d',gold"#.parse().expect("valid");
+    assert_eq!(vary.values, [r#""a,b""#, "'c,d'", "gold"]);
+    let vary: Vary = "lights[0].attenuation=[1,0,0],[1,0.5,0]".parse().expect("valid");
+    assert_eq!(vary.values, ["[1,0,0]", "[1,0.5,0]"]);
+    assert!(
+        with_value(&scene, "lights[0].attenuation", "[1,0.5,0]").is_ok(),
+        "a vector is a value"
+    );
+}

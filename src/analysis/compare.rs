@@ -15,18 +15,22 @@ pub struct Vary {
 impl std::str::FromStr for Vary {
     type Err = String;
 
-    /// Parses `KEY=V1,V2,...`; commas inside brackets belong to a value (`[1,0,0],[1,0.5,0]`).
+    /// Parses `KEY=V1,V2,...`; commas inside brackets or quotes belong to a value
+    /// (`[1,0,0],[1,0.5,0]`, `"a,b"`).
     fn from_str(text: &str) -> Result<Self, String> {
         let (key, list) = text
             .split_once('=')
             .ok_or_else(|| format!("expected KEY=V1,V2,..., got \"{text}\""))?;
         let mut values = Vec::new();
-        let (mut depth, mut current) = (0i32, String::new());
+        let (mut depth, mut current, mut quote) = (0i32, String::new(), None::<char>);
         for c in list.chars() {
-            match c {
-                '[' => depth += 1,
-                ']' => depth -= 1,
-                ',' if depth == 0 => {
+            match (c, quote) {
+                ('"' | '\'', None) => quote = Some(c),
+                (q, Some(open)) if q == open => quote = None,
+                (_, Some(_)) => {}
+                ('[', None) => depth += 1,
+                (']', None) => depth -= 1,
+                (',', None) if depth == 0 => {
                     values.push(std::mem::take(&mut current).trim().to_owned());
                     continue;
                 }
@@ -72,7 +76,16 @@ pub fn with_value(scene: &Scene, key: &str, value: &str) -> Result<Scene, String
         let table = node
             .as_table_mut()
             .ok_or_else(|| format!("{key}: \"{name}\" is not inside a table"))?;
-        if n + 1 == parts.len() && index.is_none() {
+        let last = n + 1 == parts.len();
+        if last && index.is_some() {
+            return Err(not_a_value(key, table.get(name)));
+        }
+        if last {
+            if let Some(existing @ (toml::Value::Table(_) | toml::Value::Array(_))) = table.get(name)
+                && !existing.as_array().is_some_and(|a| a.iter().all(|v| !v.is_table()))
+            {
+                return Err(not_a_value(key, Some(existing)));
+            }
             table.insert(name.to_owned(), toml_value(value));
             break;
         }
@@ -91,7 +104,27 @@ pub fn with_value(scene: &Scene, key: &str, value: &str) -> Result<Scene, String
         };
     }
     let text = toml::to_string(&root).map_err(|e| e.to_string())?;
-    scene::parse(&text, &format!("--vary {key}={value}")).map_err(|e| e.to_string())
+    // The TOML is ours, not the user's: name the field and the value, not a line in it.
+    scene::parse(&text, "--vary").map_err(|e| {
+        let field = e.path.unwrap_or_else(|| key.to_owned());
+        format!("--vary {key}={value}: {field}: {}", e.message)
+    })
+}
+
+/// Why `key` cannot be varied: it names a table or a list of tables, not one value.
+fn not_a_value(key: &str, node: Option<&toml::Value>) -> String {
+    let fields = |t: &toml::Table| t.keys().cloned().collect::<Vec<_>>().join(", ");
+    let hint = match node {
+        Some(toml::Value::Table(t)) => format!("; name one of its fields: {}", fields(t)),
+        Some(toml::Value::Array(a)) => a.first().and_then(toml::Value::as_table).map_or_else(String::new, |t| {
+            format!(
+                "; name a field of one entry, e.g. {key}.{}",
+                t.keys().next().map_or("", String::as_str)
+            )
+        }),
+        _ => String::new(),
+    };
+    format!("{key} is a whole table, not a value, so --vary cannot set it{hint}")
 }
 
 /// How a key is captioned: the lecture's symbol where it has one.
