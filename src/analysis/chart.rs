@@ -263,16 +263,49 @@ pub fn to_csv(points: &[Point], spheres: bool) -> String {
     out
 }
 
-/// A line-and-point series of the chart.
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SeriesStyle {
+    /// A solid line with point markers.
+    Line,
+    /// A dashed line with point markers (the same colour solid is its twin, e.g. Phong's).
+    Dashed,
+    /// A broad translucent band under the other series: a front that summarises them.
+    Front,
+    /// Large hollow red circles over everything (the auto level of detail).
+    Highlight,
+}
+
+/// One named series of points.
+#[derive(Clone, Debug)]
 pub struct Series {
     /// Legend label.
     pub label: String,
     /// (x, y) points, drawn joined in order.
     pub points: Vec<(f64, f64)>,
-    /// Colour index into the palette.
+    /// Colour index into [`PALETTE`] (wrapping).
     pub color: usize,
-    /// Drawn as large hollow markers instead of a line (highlights).
-    pub highlight: bool,
+    /// How it is drawn.
+    pub style: SeriesStyle,
+}
+
+/// Nine colours far apart from each other (Tableau's, less its grey).
+pub const PALETTE: [RGBColor; 9] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The colour of palette entry `k`.
+#[must_use]
+pub fn palette(k: usize) -> RGBColor {
+    PALETTE[k % PALETTE.len()]
 }
 
 /// A log-axis tick label: plain between 0.01 and 10⁵, else in exponent form (1e-6).
@@ -285,7 +318,20 @@ fn log_label(value: &f64) -> String {
     }
 }
 
-/// Draws `series` on log-log axes into an RGB image of `size`.
+/// Point size of the legend's labels.
+const LEGEND_FONT: f32 = 13.0;
+
+/// Width of the legend beside a chart of width `w`: its longest label, within [120, w/2].
+fn legend_width(series: &[Series], w: u32) -> u32 {
+    let longest = series
+        .iter()
+        .map(|s| font::text_width(&s.label, LEGEND_FONT))
+        .fold(0.0f32, f32::max);
+    ((longest + 50.0) as u32).clamp(120, w / 2)
+}
+
+/// Draws `series` on log-log axes into an RGB image of `size`, with the legend beside the
+/// plot (never over the data): fronts first, under the lines they summarise, highlights last.
 pub fn draw_log_chart(
     title: &str,
     (x_label, y_label): (&str, &str),
@@ -295,28 +341,27 @@ pub fn draw_log_chart(
     font::ensure_registered();
     let (w, h) = size;
     let mut buffer = vec![255u8; (w * h * 3) as usize];
-    let all: Vec<(f64, f64)> = series
-        .iter()
-        .flat_map(|s| s.points.iter().copied())
-        .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-        .collect();
+    let positive =
+        |s: &Series| -> Vec<(f64, f64)> { s.points.iter().copied().filter(|(x, y)| *x > 0.0 && *y > 0.0).collect() };
+    let all: Vec<(f64, f64)> = series.iter().flat_map(positive).collect();
+    if all.is_empty() {
+        return Err("nothing to chart".to_owned());
+    }
     let (x0, x1) = all
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
     let (y0, y1) = all
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
-    if all.is_empty() {
-        return Err("nothing to chart".to_owned());
-    }
     {
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (font::FAMILY, 20))
+        let root = root.titled(title, (font::FAMILY, 20)).map_err(|e| e.to_string())?;
+        let (plot, legend) = root.split_horizontally(w.saturating_sub(legend_width(series, w)));
+        let mut chart = ChartBuilder::on(&plot)
             .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
             .build_cartesian_2d((x0 / 1.3..x1 * 1.3).log_scale(), (y0 / 1.5..y1 * 1.5).log_scale())
             .map_err(|e| e.to_string())?;
         chart
@@ -325,38 +370,72 @@ pub fn draw_log_chart(
             .y_desc(y_label)
             .x_label_formatter(&log_label)
             .y_label_formatter(&log_label)
-            .label_style((font::FAMILY, 14))
-            .axis_desc_style((font::FAMILY, 15))
+            .x_labels(20)
+            .y_labels(12)
+            .max_light_lines(2)
+            .label_style((font::FAMILY, 15))
+            .axis_desc_style((font::FAMILY, 16))
+            .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(|e| e.to_string())?;
-        for s in series {
-            let color = Palette99::pick(s.color).to_rgba();
-            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|(x, y)| *x > 0.0 && *y > 0.0).collect();
-            let drawn = if s.highlight {
-                chart.draw_series(
-                    pts.iter()
-                        .map(|&p| Circle::new(p, 9, ShapeStyle::from(&RED).stroke_width(3))),
-                )
-            } else {
-                chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)).point_size(3))
+        for layer in [
+            SeriesStyle::Front,
+            SeriesStyle::Line,
+            SeriesStyle::Dashed,
+            SeriesStyle::Highlight,
+        ] {
+            for s in series.iter().filter(|s| s.style == layer) {
+                let pts = positive(s);
+                let color = palette(s.color);
+                match layer {
+                    SeriesStyle::Front => chart.draw_series(LineSeries::new(pts, color.mix(0.3).stroke_width(10))),
+                    SeriesStyle::Line => chart.draw_series(LineSeries::new(pts, color.stroke_width(2)).point_size(3)),
+                    SeriesStyle::Dashed => {
+                        chart
+                            .draw_series(DashedLineSeries::new(pts.clone(), 7, 4, color.stroke_width(2)))
+                            .map_err(|e| e.to_string())?;
+                        chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
+                    }
+                    SeriesStyle::Highlight => chart.draw_series(
+                        pts.into_iter()
+                            .map(|p| Circle::new(p, 9, ShapeStyle::from(&RED).stroke_width(3))),
+                    ),
+                }
+                .map_err(|e| e.to_string())?;
             }
-            .map_err(|e| e.to_string())?;
-            let legend_color = if s.highlight { RED.to_rgba() } else { color };
-            drawn
-                .label(&s.label)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], legend_color.filled()));
         }
-        chart
-            .configure_series_labels()
-            .label_font((font::FAMILY, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| e.to_string())?;
+        draw_legend(&legend, series).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
     }
     image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| "chart buffer size".to_owned())
+}
+
+/// The legend in its own area: one row per series, its sample drawn as the series is.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    series: &[Series],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let row = 19;
+    let top = 14;
+    for (k, s) in series.iter().enumerate() {
+        let y = top + k as i32 * row;
+        let color = palette(s.color);
+        match s.style {
+            SeriesStyle::Front => area.draw(&PathElement::new([(4, y), (30, y)], color.mix(0.3).stroke_width(10)))?,
+            SeriesStyle::Line => area.draw(&PathElement::new([(4, y), (30, y)], color.stroke_width(2)))?,
+            SeriesStyle::Dashed => {
+                area.draw(&PathElement::new([(4, y), (12, y)], color.stroke_width(2)))?;
+                area.draw(&PathElement::new([(18, y), (26, y)], color.stroke_width(2)))?;
+            }
+            SeriesStyle::Highlight => area.draw(&Circle::new((17, y), 7, ShapeStyle::from(&RED).stroke_width(3)))?,
+        }
+        area.draw(&Text::new(
+            s.label.clone(),
+            (38, y - 8),
+            (font::FAMILY, f64::from(LEGEND_FONT)).into_font().color(&BLACK),
+        ))?;
+    }
+    Ok(())
 }
 
 /// Error (RMSE + 0.01, so that exact points show on a log axis) against median ms.
@@ -379,7 +458,21 @@ pub fn methods_chart(
             labels.push(label);
         }
     }
-    for (k, label) in labels.iter().enumerate() {
+    // One colour per shading frequency and normal method, solid for Phong, dashed for Blinn.
+    let mut variants: Vec<(ShadingFrequency, NormalMethod)> = Vec::new();
+    for label in &labels {
+        let Some(method) = points
+            .iter()
+            .find(|p| &p.method.label(spheres) == label)
+            .map(|p| p.method)
+        else {
+            continue;
+        };
+        let variant = (method.shading, method.normals);
+        let color = variants.iter().position(|v| *v == variant).unwrap_or_else(|| {
+            variants.push(variant);
+            variants.len() - 1
+        });
         let pts = points
             .iter()
             .filter(|p| !p.auto && &p.method.label(spheres) == label)
@@ -388,8 +481,12 @@ pub fn methods_chart(
         series.push(Series {
             label: label.clone(),
             points: pts,
-            color: k,
-            highlight: false,
+            color,
+            style: if method.model == Model::Phong {
+                SeriesStyle::Line
+            } else {
+                SeriesStyle::Dashed
+            },
         });
     }
     for (k, model) in [Model::Phong, Model::Blinn].into_iter().enumerate() {
@@ -401,8 +498,8 @@ pub fn methods_chart(
         series.push(Series {
             label: format!("Pareto front, {model:?}"),
             points: front,
-            color: 97 + k,
-            highlight: false,
+            color: 7 * k,
+            style: SeriesStyle::Front,
         });
     }
     let auto = points.iter().filter(|p| p.auto).map(error_axis).collect();
@@ -410,7 +507,7 @@ pub fn methods_chart(
         label: "auto level of detail".to_owned(),
         points: auto,
         color: 0,
-        highlight: true,
+        style: SeriesStyle::Highlight,
     });
     draw_log_chart(
         title,

@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use plotters::prelude::*;
 
-use super::chart::{LEVELS, Series, draw_log_chart};
+use super::chart::{LEVELS, Series, SeriesStyle, draw_log_chart, palette};
 use super::{font, ground_truth, measure};
 use crate::geometry::{NormalMethod, sphere, sphere_derivatives};
 use crate::render::cpu::{SphereMode, render};
@@ -109,15 +109,15 @@ pub fn beta_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), String>
             label: (*label).to_owned(),
             points,
             color: k,
-            highlight: false,
+            style: SeriesStyle::Line,
         });
     }
     let rule = ALPHAS.iter().map(|&a| (f64::from(a), 4.0 * f64::from(a))).collect();
     series.push(Series {
         label: "β = 4α".to_owned(),
         points: rule,
-        color: 98,
-        highlight: false,
+        color: 8,
+        style: SeriesStyle::Dashed,
     });
     let chart = draw_log_chart(
         "β whose Blinn image best matches Phong's α (specular only, unit sphere)",
@@ -167,7 +167,7 @@ pub fn normals_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), Stri
             label: format!("{label} (max)"),
             points,
             color: k,
-            highlight: false,
+            style: SeriesStyle::Line,
         });
     }
     // The raw cross product ∂p/∂v × ∂p/∂u = cos u · p at the pole, with u = π/2 rounded to
@@ -192,7 +192,7 @@ pub fn normals_chart(size: (u32, u32)) -> Result<(image::RgbImage, String), Stri
         label: "raw cross product at the poles (flips inward)".to_owned(),
         points: raw,
         color: 5,
-        highlight: false,
+        style: SeriesStyle::Dashed,
     });
     let chart = draw_log_chart(
         "Sphere normals: angular error against triangles",
@@ -257,7 +257,7 @@ pub fn gouraud_chart(render_size: (u32, u32), size: (u32, u32)) -> Result<(image
             label: format!("α = {alpha}, per {shading:?}").to_lowercase(),
             points,
             color: k,
-            highlight: false,
+            style: SeriesStyle::Line,
         });
     }
     let chart = draw_log_chart(
@@ -360,7 +360,7 @@ pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Resu
             .draw()
             .map_err(|e| e.to_string())?;
         for (label, points, color) in series {
-            let color = Palette99::pick(color).to_rgba();
+            let color = palette(color);
             chart
                 .draw_series(LineSeries::new(points, color.stroke_width(2)))
                 .map_err(|e| e.to_string())?
