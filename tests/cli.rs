@@ -592,3 +592,59 @@ fn chart_writes_both_files_or_neither_and_refuses_a_scene_it_would_ignore() {
     }
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn limits_refuse_oversized_input_with_the_numbers() {
+    let dir = scratch("limits");
+    let run = |args: &[&std::ffi::OsStr]| {
+        let out = binary().args(args).output().expect("runs");
+        assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let png = dir.join("out.png");
+    // A file past 1 MB, however it starts.
+    let big = write(&dir, "big.toml", &format!("# {}\n", "x".repeat(1 << 20)));
+    let error = run(&["render".as_ref(), big.as_os_str(), "-o".as_ref(), png.as_os_str()]);
+    assert!(error.contains("larger than 1 MB"), "{error}");
+    // Not UTF-8: the line, column and byte are named.
+    let path = dir.join("latin1.toml");
+    std::fs::write(&path, b"# ok\nmodel = \"caf\xe9\"\n").expect("writable");
+    let error = run(&["render".as_ref(), path.as_os_str(), "-o".as_ref(), png.as_os_str()]);
+    assert!(error.contains("latin1.toml:2:13: byte 18 is not UTF-8"), "{error}");
+    // 64 teapots at level 128: 67 million triangles, refused before any is built.
+    let mut teapots = String::from("[camera]\neye = [0.0, 0.0, 60.0]\n");
+    for i in 0..64 {
+        teapots.push_str(&format!(
+            "[[objects]]\nshape = \"teapot\"\ntessellation = 128\ntranslate = [{}.0, 0.0, 0.0]\n",
+            i % 8
+        ));
+    }
+    let path = write(&dir, "teapots.toml", &teapots);
+    let error = run(&[
+        "render".as_ref(),
+        path.as_os_str(),
+        "-o".as_ref(),
+        png.as_os_str(),
+        "--size".as_ref(),
+        "16x16".as_ref(),
+    ]);
+    assert!(
+        error.contains("67108864 triangles at 16x16, over the budget of 8000000"),
+        "{error}"
+    );
+    // A grid of 200 cells at 8192x8192.
+    let values: Vec<String> = (1..=200).map(|a| a.to_string()).collect();
+    let vary = format!("objects[0].material.shininess={}", values.join(","));
+    let error = run(&[
+        "compare".as_ref(),
+        "--vary".as_ref(),
+        vary.as_ref(),
+        "-o".as_ref(),
+        png.as_os_str(),
+        "--size".as_ref(),
+        "8192x8192".as_ref(),
+    ]);
+    assert!(error.contains("200 cells of 8192x8192"), "{error}");
+    assert!(!png.exists(), "nothing written");
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -34,6 +34,7 @@ const WARM_UP_FRAMES: u32 = 5;
 /// Runs the benchmark and returns its one-line report.
 pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
     let scene = scene_or_default(args.scene.as_deref())?;
+    crate::render::check_frame_budget(&scene, args.size.0, args.size.1).map_err(anyhow::Error::msg)?;
     let (width, height) = args.size;
     let mut samples = Vec::with_capacity(args.frames as usize);
     let (triangles, device) = match args.backend {

@@ -5,6 +5,10 @@ use std::path::PathBuf;
 use super::{Backend, open_gpu, parse_size, render_image, scene_or_default};
 use crate::analysis::compare::{Vary, cells, grid_image, heading};
 
+/// Most pixels a comparison grid may hold (cells times cell size): 64 million, about 450 MB
+/// with the cells' own images.
+pub const MAX_GRID_PIXELS: u64 = 64 << 20;
+
 /// Arguments of `compare`.
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
@@ -29,8 +33,19 @@ pub struct CompareArgs {
 pub fn compare(args: &CompareArgs) -> anyhow::Result<String> {
     let scene = scene_or_default(args.scene.as_deref())?;
     let (columns, cells) = cells(&scene, &args.vary).map_err(anyhow::Error::msg)?;
-    let mut gpu = open_gpu(args.backend)?;
     let (w, h) = args.size;
+    let pixels = cells.len() as u64 * u64::from(w) * u64::from(h);
+    if pixels > MAX_GRID_PIXELS {
+        anyhow::bail!(
+            "{} cells of {w}x{h} make {pixels} pixels, over the grid's budget of {MAX_GRID_PIXELS}; \
+             use fewer values or a smaller --size",
+            cells.len()
+        );
+    }
+    for (cell, caption) in &cells {
+        crate::render::check_frame_budget(cell, w, h).map_err(|e| anyhow::anyhow!("cell \"{caption}\": {e}"))?;
+    }
+    let mut gpu = open_gpu(args.backend)?;
     let images = cells
         .iter()
         .map(|(cell, _)| render_image(gpu.as_mut(), cell, w, h))

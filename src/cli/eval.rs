@@ -84,11 +84,17 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
         ),
     };
     let count = scene.objects.len();
+    if count == 0 {
+        anyhow::bail!(
+            "--object {}: the scene has no objects, so there is no material to evaluate",
+            args.object
+        );
+    }
     if index >= count {
         anyhow::bail!(
             "--object {} does not exist: the scene has {count} objects (indices 0 to {})",
             args.object,
-            count.saturating_sub(1)
+            count - 1
         );
     }
     let material = scene.material(index);
@@ -128,6 +134,7 @@ fn picked(scene: &crate::scene::Scene, (w, h): (u32, u32), x: f32, y: f32) -> an
     if x >= w as f32 || y >= h as f32 {
         anyhow::bail!("--pixel {x},{y} lies outside the {w}x{h} image");
     }
+    crate::render::check_frame_budget(scene, w, h).map_err(anyhow::Error::msg)?;
     let view = crate::render::View::new(scene, w, h);
     crate::render::pick(scene, &view, x.floor() + 0.5, y.floor() + 0.5)
         .ok_or_else(|| anyhow::anyhow!("--pixel {x},{y}: no surface there (background) in the {w}x{h} image"))

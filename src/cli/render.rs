@@ -44,6 +44,7 @@ pub struct RenderArgs {
 pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     let scene = scene_or_default(args.scene.as_deref())?;
     let (width, height) = args.size;
+    crate::render::check_frame_budget(&scene, width, height).map_err(anyhow::Error::msg)?;
     if args.exact_spheres && args.backend == Some(Backend::Gpu) {
         anyhow::bail!("--exact-spheres ray-casts on the CPU; use it with --backend cpu");
     }

@@ -310,6 +310,39 @@ pub fn vertex_mesh(shape: Shape, normals: NormalMethod, level: u32) -> Mesh {
     }
 }
 
+/// Most triangles one frame may draw (a teapot at level 128 has about a million; 64 of them
+/// took 13 GB): a scene past it is refused with the numbers before anything is built.
+pub const MAX_FRAME_TRIANGLES: usize = 8_000_000;
+
+/// The triangles object `index` is drawn with at `level`, counted without building the mesh
+/// (an upper bound: the teapot's collapsed edges drop a few).
+#[must_use]
+pub fn triangle_estimate(shape: Shape, level: u32) -> usize {
+    let l = level.max(2) as usize;
+    match shape {
+        Shape::Sphere => 4 * l * l - 4 * l,
+        Shape::Teapot => crate::geometry::TEAPOT_PATCH_COUNT * 2 * l * l,
+        Shape::Plane => 2 * l * l,
+    }
+}
+
+/// Whether `scene` at `width` × `height` fits one frame's budget: the triangles of the objects
+/// in view at their levels within [`MAX_FRAME_TRIANGLES`]; the error gives the numbers.
+pub fn check_frame_budget(scene: &Scene, width: u32, height: u32) -> Result<usize, String> {
+    let view = View::new(scene, width, height);
+    let total: usize = (0..scene.objects.len())
+        .filter(|&i| object_in_view(scene, i, &view))
+        .map(|i| triangle_estimate(scene.objects[i].shape, tessellation_level(scene, i, &view)))
+        .sum();
+    if total > MAX_FRAME_TRIANGLES {
+        return Err(format!(
+            "the scene asks for {total} triangles at {width}x{height}, over the budget of {MAX_FRAME_TRIANGLES} \
+             a frame; lower the objects' tessellation levels or use \"auto\""
+        ));
+    }
+    Ok(total)
+}
+
 /// Bands of the hull a ray-cast sphere is drawn on at `"auto"` (224 triangles).
 pub const SPHERE_HULL_BANDS: u32 = 8;
 

@@ -34,14 +34,44 @@ impl std::fmt::Display for SceneError {
     }
 }
 
-/// Reads and validates the scene file at `path`.
+/// Largest scene file read, in bytes: the largest shipped scene is under 4 kB, and a larger
+/// file (or `/dev/zero`) is refused before it is parsed.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
+/// Reads and validates the scene file at `path` (at most [`MAX_SCENE_BYTES`], UTF-8).
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    use std::io::Read as _;
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+    let error = |location: Option<(usize, usize)>, message: String| SceneError {
         file: file.clone(),
-        location: None,
+        location,
         path: None,
-        message: format!("cannot read the file: {e}"),
+        message,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| error(None, format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(error(
+            None,
+            format!(
+                "the file is larger than {} MB, the limit for a scene file",
+                MAX_SCENE_BYTES >> 20
+            ),
+        ));
+    }
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let valid = std::str::from_utf8(valid).expect("valid_up_to ends a valid prefix");
+        let at = line_column(valid, valid.len());
+        error(
+            Some(at),
+            format!(
+                "byte {} is not UTF-8 text (a scene file is UTF-8 TOML)",
+                valid.len() + 1
+            ),
+        )
     })?;
     parse(&text, &file)
 }
