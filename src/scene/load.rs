@@ -84,13 +84,24 @@ pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
         path,
         message,
     };
-    let tree = DeTable::parse(text).map_err(|e| error(e.span(), None, e.message().to_owned()))?;
+    let tree = DeTable::parse(text).map_err(|e| {
+        let mut message = e.message().to_owned();
+        if let Some(key) = e
+            .span()
+            .and_then(|s| text.get(s))
+            .filter(|_| message == "duplicate key")
+        {
+            message = format!("duplicate key `{}`: each key may appear once in a table", key.trim());
+        }
+        error(e.span(), None, shorten(&message))
+    })?;
+    check_table_kinds(tree.get_ref()).map_err(|(span, path, message)| error(Some(span), Some(path), message))?;
     let scene: Scene = toml::from_str(text).map_err(|e| {
         let path = e
             .span()
             .and_then(|s| path_at(tree.get_ref(), s.start))
             .filter(|p| !p.is_empty());
-        error(e.span(), path, e.message().trim().to_owned())
+        error(e.span(), path, shorten(e.message().trim()))
     })?;
     scene
         .validate()
@@ -102,6 +113,55 @@ pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
 /// leaves a half-written file where a good one was.
 pub fn save(scene: &Scene, path: &Path) -> std::io::Result<()> {
     crate::io::write_atomically(path, scene.to_toml().as_bytes())
+}
+
+/// Longest stretch of the file a message quotes; past it the quote is cut.
+const MAX_QUOTE: usize = 40;
+
+/// `message` with every `quoted` part longer than [`MAX_QUOTE`] characters cut short, so a
+/// megabyte of bad value is not echoed back whole.
+fn shorten(message: &str) -> String {
+    let mut out = String::new();
+    for (k, part) in message.split('`').enumerate() {
+        if k > 0 {
+            out.push('`');
+        }
+        let count = part.chars().count();
+        if k % 2 == 1 && count > MAX_QUOTE {
+            out.extend(part.chars().take(MAX_QUOTE));
+            out.push_str(&format!("… ({} more characters)", count - MAX_QUOTE));
+        } else {
+            out.push_str(part);
+        }
+    }
+    out
+}
+
+/// The top-level keys that are one table (`[camera]`) and those that are lists of tables
+/// (`[[lights]]`): a file that writes one as the other gets a message saying which to write.
+fn check_table_kinds(root: &DeTable<'_>) -> Result<(), (Range<usize>, String, String)> {
+    for (key, value) in root {
+        let name = key.get_ref().as_ref();
+        let span = key.span();
+        match (name, value.get_ref()) {
+            ("camera" | "terms", DeValue::Array(_)) => {
+                return Err((
+                    span,
+                    name.to_owned(),
+                    format!("is one table: write [{name}], not [[{name}]]"),
+                ));
+            }
+            ("lights" | "objects", DeValue::Table(_)) => {
+                return Err((
+                    span,
+                    name.to_owned(),
+                    format!("is a list: write [[{name}]] once for each entry, not [{name}]"),
+                ));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.

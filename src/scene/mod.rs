@@ -316,9 +316,9 @@ impl<'de> Deserialize<'de> for Tessellation {
         match Raw::deserialize(deserializer) {
             Ok(Raw::Level(level)) => Ok(Tessellation::Level(level)),
             Ok(Raw::Word(word)) if word == "auto" => Ok(Tessellation::Auto),
-            _ => Err(serde::de::Error::custom(
-                "tessellation must be \"auto\" or a whole number",
-            )),
+            _ => Err(serde::de::Error::custom(format!(
+                "tessellation must be \"auto\" or a whole number in [{MIN_TESSELLATION}, {MAX_TESSELLATION}]"
+            ))),
         }
     }
 }

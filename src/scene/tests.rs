@@ -316,3 +316,26 @@ fn a_vector_is_exactly_three_numbers() {
     assert_eq!(scene.background, Vec3::new(0.1, 0.2, 0.3));
     assert_eq!(scene.lights[0].position, Some(Vec3::new(1.0, 2.0, 3.0)));
 }
+
+#[test]
+fn messages_name_the_key_the_table_kind_and_cut_long_quotes() {
+    let error = parse_err("model = \"phong\"\nmodel = \"blinn\"\n").to_string();
+    assert_eq!(
+        error,
+        "test.toml:2:1: duplicate key `model`: each key may appear once in a table"
+    );
+    let error = parse_err("[[camera]]\neye = [0.0, 0.0, 1.0]\n").to_string();
+    assert_eq!(
+        error,
+        "test.toml:1:3: camera: is one table: write [camera], not [[camera]]"
+    );
+    let error = parse_err("[objects]\nshape = \"teapot\"\n").to_string();
+    assert!(error.contains("objects: is a list: write [[objects]]"), "{error}");
+    let error = parse_err("[[objects]]\ntessellation = 9223372036854775808\n").to_string();
+    assert!(error.ends_with("a whole number in [2, 128]"), "{error}");
+    let error = parse_err(&format!("model = \"{}\"\n", "x".repeat(100_000))).to_string();
+    assert!(
+        error.len() < 200 && error.contains("(99960 more characters)"),
+        "{error}"
+    );
+}
