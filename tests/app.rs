@@ -617,3 +617,45 @@ fn switching_the_specular_term_off_changes_the_pixels_as_the_core_predicts() {
         assert!(d <= 3, "{what}: shown {shown:?}, core {core:?}");
     }
 }
+
+#[test]
+fn an_unreadable_session_scene_is_kept_and_not_overwritten_until_an_edit() {
+    if shading_explorer::render::gpu::GpuContext::new().is_err() {
+        return eprintln!("skipping UI test: no adapter");
+    }
+    let dir = std::env::temp_dir().join(format!("shading-explorer-session-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dir.join("session-scene.toml");
+    std::fs::write(&file, "model = \"gouraud\"\n").expect("writable");
+    let state_dir = dir.clone();
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1100.0, 900.0))
+        .with_max_steps(64)
+        .wgpu()
+        .build_eframe(move |cc| {
+            ExplorerApp::new(
+                cc,
+                Options {
+                    state_dir: Some(state_dir.clone()),
+                    ..Options::default()
+                },
+            )
+        });
+    harness.run();
+    assert!(harness.state().status.contains("kept as"), "{}", harness.state().status);
+    harness.state_mut().save_session();
+    assert_eq!(
+        std::fs::read_to_string(&file).expect("there"),
+        "model = \"gouraud\"\n",
+        "held"
+    );
+    harness.get_by_label("Phong (v·r)^α").click();
+    harness.run();
+    harness.state_mut().save_session();
+    let saved = shading_explorer::scene::load(&file).expect("the edited scene was written");
+    assert_eq!(saved.model, Model::Phong);
+    let aside = std::fs::read_to_string(dir.join("session-scene.unreadable.toml")).expect("kept beside");
+    assert_eq!(aside, "model = \"gouraud\"\n");
+    std::fs::remove_dir_all(dir).ok();
+}

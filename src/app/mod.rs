@@ -6,6 +6,7 @@ mod drawer;
 mod hedgehog;
 mod inspector;
 mod panel;
+mod saved;
 mod studies;
 mod viewport;
 
@@ -21,6 +22,8 @@ pub use viewport::{Quality, SETTLE, Viewport};
 
 /// Key under which the scene is persisted (as scene-file TOML).
 const STORAGE_KEY: &str = "scene";
+/// The app's name for eframe: its window and its data folder.
+const APP_ID: &str = "shading-explorer";
 
 /// How the app was started.
 #[derive(Clone, Debug, Default)]
@@ -37,6 +40,8 @@ pub struct Options {
     pub frame_log: Option<PathBuf>,
     /// Set when the `--screenshot` could not be written, so the command exits non-zero.
     pub screenshot_failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    /// Folder of the session's scene file (default: eframe's data folder for the app).
+    pub state_dir: Option<PathBuf>,
 }
 
 /// Built-in layouts the objects section offers.
@@ -85,6 +90,10 @@ pub struct ExplorerApp {
     inspector_placement: u64,
     options: Options,
     frames: u64,
+    /// The session's scene file, `None` when ephemeral.
+    saved: Option<saved::SavedScene>,
+    /// The scene as the session began, to tell an edited scene from the one shown at start.
+    initial_scene: Scene,
 }
 
 /// Width of the inspector window, in points.
@@ -161,10 +170,26 @@ impl ExplorerApp {
     /// Builds the app from eframe's creation context.
     #[must_use]
     pub fn new(cc: &eframe::CreationContext<'_>, options: Options) -> Self {
-        let restored = (!options.ephemeral)
-            .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
+        let dir = (!options.ephemeral)
+            .then(|| options.state_dir.clone().or_else(|| eframe::storage_dir(APP_ID)))
             .flatten();
+        let (mut saved, restored) = dir.as_deref().map(saved::SavedScene::open).unzip();
+        // Before the session file existed, eframe's own store held the scene.
+        let restored = restored.flatten().or_else(|| {
+            (!options.ephemeral)
+                .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
+                .flatten()
+        });
         let (scene, mut status) = starting_scene(options.scene.as_deref(), restored.as_deref());
+        if options.scene.is_none()
+            && !status.is_empty()
+            && let Some(saved) = saved.as_mut()
+        {
+            status = match saved.unreadable() {
+                Ok(aside) => format!("{status}; the unreadable file is kept as {}", aside.display()),
+                Err(_) => status,
+            };
+        }
         let log = options
             .frame_log
             .as_ref()
@@ -189,6 +214,8 @@ impl ExplorerApp {
         Self {
             home_camera: scene.camera,
             drawn: Arc::new(scene.clone()),
+            initial_scene: scene.clone(),
+            saved,
             scene,
             selected_object: 0,
             selected_light: 0,
@@ -226,6 +253,18 @@ impl ExplorerApp {
                 self.status = format!("loaded {}", self.file_path);
             }
             Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    /// Writes the scene for the next session (eframe asks on exit and every 30 s); a failure
+    /// shows in the status line and on stderr, and the last good session file stays.
+    pub fn save_session(&mut self) {
+        let edited = self.scene != self.initial_scene;
+        if let Some(saved) = self.saved.as_mut()
+            && let Err(e) = saved.write(&self.scene, edited)
+        {
+            self.status = format!("cannot keep the scene for the next session: {e}");
+            eprintln!("error: {}", self.status);
         }
     }
 
@@ -470,10 +509,8 @@ impl eframe::App for ExplorerApp {
         }
     }
 
-    fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        if !self.options.ephemeral {
-            storage.set_string(STORAGE_KEY, self.scene.to_toml());
-        }
+    fn save(&mut self, _storage: &mut dyn eframe::Storage) {
+        self.save_session();
     }
 }
 
@@ -509,7 +546,7 @@ pub fn run(options: Options) -> anyhow::Result<()> {
     };
     let failed = std::sync::Arc::clone(&options.screenshot_failed);
     eframe::run_native(
-        "shading-explorer",
+        APP_ID,
         native,
         Box::new(move |cc| Ok(Box::new(ExplorerApp::new(cc, options)))),
     )
