@@ -27,20 +27,53 @@ pub struct BenchArgs {
     /// Read every frame back to memory, as the app's viewport does before showing it.
     #[arg(long)]
     pub readback: bool,
+    /// Change a parameter every frame (the first object's α, the first light's position), as
+    /// a dragged slider does, and report how the resident memory grew after warm-up.
+    #[arg(long)]
+    pub soak: bool,
+}
+
+/// Frames after which the soak's resident memory is first read (caches and pipelines made).
+const SOAK_WARM_UP_FRAMES: u32 = 100;
+
+/// The change a soak makes before `frame`: α and the first light swept through a cycle.
+fn soak_step(scene: &mut crate::scene::Scene, frame: u32) {
+    let phase = (frame % 360) as f32;
+    if let Some(object) = scene.objects.first_mut() {
+        object.material.shininess = Some(2.0 + phase);
+    }
+    if let Some(p) = scene.lights.first_mut().and_then(|l| l.position.as_mut()) {
+        let (s, c) = phase.to_radians().sin_cos();
+        *p = glam::Vec3::new(5.0 * c, p.y, 5.0 * s);
+    }
+}
+
+/// This process's resident memory in kB (Linux's /proc), if it can be read.
+fn resident_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 const WARM_UP_FRAMES: u32 = 5;
 
 /// Runs the benchmark and returns its one-line report.
 pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
-    let scene = scene_or_default(args.scene.as_deref())?;
+    let mut scene = scene_or_default(args.scene.as_deref())?;
     crate::render::check_frame_budget(&scene, args.size.0, args.size.1).map_err(anyhow::Error::msg)?;
+    let mut warm_rss = None;
     let (width, height) = args.size;
     let mut samples = Vec::with_capacity(args.frames as usize);
     let (triangles, device) = match args.backend {
         Backend::Gpu => {
             let mut gpu = Offscreen::with_samples(GpuContext::new()?, if args.msaa { 4 } else { 1 });
             for frame in 0..WARM_UP_FRAMES + args.frames {
+                if args.soak {
+                    soak_step(&mut scene, frame);
+                    if frame == SOAK_WARM_UP_FRAMES {
+                        warm_rss = resident_kb();
+                    }
+                }
                 let start = Instant::now();
                 if args.readback {
                     std::hint::black_box(gpu.render(&scene, width, height)?);
@@ -54,7 +87,13 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
             (gpu.renderer().triangle_count(), gpu.context.describe())
         }
         Backend::Cpu => {
-            for _ in 0..args.frames {
+            for frame in 0..args.frames {
+                if args.soak {
+                    soak_step(&mut scene, frame);
+                    if frame == SOAK_WARM_UP_FRAMES {
+                        warm_rss = resident_kb();
+                    }
+                }
                 let start = Instant::now();
                 std::hint::black_box(cpu_render(&scene, width, height, SphereMode::Tessellated));
                 samples.push(start.elapsed().as_secs_f64() * 1e3);
@@ -75,8 +114,18 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
     } else {
         1
     };
+    let soak = match (args.soak, warm_rss, resident_kb()) {
+        (false, ..) => String::new(),
+        (true, Some(warm), Some(end)) => format!(
+            " soak: resident {:.1} MB after {SOAK_WARM_UP_FRAMES} frames, {:.1} MB at the end ({:+} kB)",
+            warm as f64 / 1024.0,
+            end as f64 / 1024.0,
+            end as i64 - warm as i64
+        ),
+        (true, ..) => format!(" soak: resident memory unknown (fewer than {SOAK_WARM_UP_FRAMES} frames, or no /proc)"),
+    };
     Ok(format!(
-        "frames {} size {width}x{height} samples {samples_per_pixel} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median)",
+        "frames {} size {width}x{height} samples {samples_per_pixel} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median){soak}",
         t.frames,
         t.mean_ms,
         t.median_ms,
