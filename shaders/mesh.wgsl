@@ -117,25 +117,15 @@ fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
 }
 
-struct CastOut {
-    @location(0) color: vec4<f32>,
-    @builtin(frag_depth) depth: f32,
-}
-
-// The exact sphere ray-cast on its hull: the fragment's view ray against the unit sphere in
-// object space; misses are discarded, hits shaded and written at their own depth.
+// The exact sphere on its mesh: the fragment's view ray against the unit sphere in object
+// space gives the point and normal to shade; the depth is the mesh's, within half a pixel of
+// the outline (writing the hit's depth leaked memory on lavapipe and cost twice the time).
 @fragment
-fn fs_sphere_cast(in: FragmentIn) -> CastOut {
+fn fs_sphere_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
-    let hit = exact_sphere_point(o, d);
-    if !hit.hit {
-        discard;
-    }
-    let point = to_world_point(hit.point);
-    let clip = u_frame.clip_from_world * vec4<f32>(point.position, 1.0);
-    let c = fragment_colour(u_object.material, point.position, point.normal);
-    return CastOut(vec4<f32>(c, 1.0), clip.z / clip.w);
+    let point = to_world_point(sphere_fragment_point(o, d));
+    return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
 }
 
 @fragment

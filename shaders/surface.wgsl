@@ -231,3 +231,14 @@ fn exact_sphere_point(o: vec3<f32>, d: vec3<f32>) -> SphereHit {
     let point = SurfacePoint(position, normalize_or(position, vec3<f32>(0.0, 1.0, 0.0)));
     return SphereHit(point, roots.z != 0.0);
 }
+
+// The sphere point a fragment on the sphere's mesh shades: the ray's entry, or where rounding
+// says it misses (at the rim) the chord point pushed out to the sphere (sphere_fragment_point).
+fn sphere_fragment_point(o: vec3<f32>, d: vec3<f32>) -> SurfacePoint {
+    let hit = exact_sphere_point(o, d);
+    if hit.hit {
+        return hit.point;
+    }
+    let n = normalize_or(o, vec3<f32>(0.0, 1.0, 0.0));
+    return SurfacePoint(n, n);
+}

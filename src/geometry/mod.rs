@@ -16,9 +16,9 @@ pub use bezier::{BicubicPatch, SurfaceDerivatives, parametric_normal, partials_d
 pub use plane::{plane, plane_normal};
 pub use ray::{
     FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, SurfacePoint, exact_patch_point, exact_sphere_point, patch_point,
-    ray_patch, ray_triangle, ray_unit_sphere,
+    ray_patch, ray_triangle, ray_unit_sphere, sphere_fragment_point,
 };
-pub use sphere::{sphere, sphere_derivatives, sphere_hull};
+pub use sphere::{sphere, sphere_derivatives};
 pub use teapot::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, teapot, teapot_chord_sag, teapot_patches};
 pub use transform::Transform;
 

@@ -84,6 +84,18 @@ pub fn exact_sphere_point(o: Vec3, d: Vec3) -> Option<SurfacePoint> {
     })
 }
 
+/// The sphere point a fragment on the sphere's mesh shades: where its view ray through the
+/// chord point `o` enters the unit sphere ([`exact_sphere_point`]); the chord lies inside the
+/// sphere, so the ray meets it, and where rounding says it misses (at the rim) the chord
+/// point pushed out to the sphere.
+#[must_use]
+pub fn sphere_fragment_point(o: Vec3, d: Vec3) -> SurfacePoint {
+    exact_sphere_point(o, d).unwrap_or_else(|| {
+        let n = o.normalize_or(Vec3::Y);
+        SurfacePoint { position: n, normal: n }
+    })
+}
+
 /// Newton steps a fragment spends on the ray/patch equation.
 pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
 /// Largest residual (object units, the teapot spans 2) at which a fragment's Newton solve

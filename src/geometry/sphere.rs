@@ -68,21 +68,3 @@ pub fn sphere(bands: u32, normals: NormalMethod) -> Mesh {
     }
     mesh
 }
-
-/// A hull around the unit sphere: the `bands` tessellation pushed out until every face's plane
-/// lies at least 1 from the centre, so a view ray that meets the sphere crosses the hull first.
-/// Renderers ray-cast the exact sphere on it per fragment (`normals = "exact"`), so its few
-/// triangles carry no error of their own.
-#[must_use]
-pub fn sphere_hull(bands: u32) -> Mesh {
-    let mut mesh = sphere(bands, NormalMethod::Gradient);
-    let nearest = mesh
-        .triangles()
-        .filter_map(|[a, b, c]| super::face_normal(a, b, c).map(|n| n.dot(a)))
-        .fold(1.0f32, f32::min);
-    let scale = (1.0 + 1e-4) / nearest.max(0.5);
-    for p in &mut mesh.positions {
-        *p *= scale;
-    }
-    mesh
-}

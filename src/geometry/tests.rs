@@ -248,21 +248,6 @@ fn rotation_turns_normals_with_the_object() {
 }
 
 #[test]
-fn sphere_hull_encloses_the_sphere() {
-    for bands in [4, 8, 24] {
-        let hull = sphere_hull(bands);
-        for [a, b, c] in hull.triangles() {
-            let n = face_normal(a, b, c).expect("hull triangles are not degenerate");
-            assert!(
-                n.dot(a) >= 1.0,
-                "{bands} bands: a face plane at {} from the centre",
-                n.dot(a)
-            );
-        }
-    }
-}
-
-#[test]
 fn exact_sphere_point_is_where_the_ray_enters() {
     // From a chord point inside the sphere and from a hull point outside it, along one ray.
     let d = Vec3::new(0.3, -0.2, -1.0);
@@ -278,6 +263,15 @@ fn exact_sphere_point_is_where_the_ray_enters() {
         assert!(along < 1e-5, "on the ray: {along}");
     }
     assert_eq!(exact_sphere_point(Vec3::new(2.0, 0.0, 0.0), Vec3::Z), None, "a miss");
+    // A fragment of the mesh whose ray rounding misses shades the chord pushed out radially.
+    let rim = sphere_fragment_point(Vec3::new(2.0, 0.0, 0.0), Vec3::Z);
+    assert_eq!((rim.position, rim.normal), (Vec3::X, Vec3::X));
+    let inside = sphere_fragment_point(Vec3::new(0.1, 0.2, 0.9), d);
+    assert_eq!(
+        Some(inside),
+        exact_sphere_point(Vec3::new(0.1, 0.2, 0.9), d),
+        "a hit is the entry"
+    );
 }
 
 #[test]

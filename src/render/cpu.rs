@@ -364,22 +364,13 @@ impl Band<'_> {
         let material = &shading.materials[t.object as usize];
         let exact = shading.exact[t.object as usize];
         t.for_each_pixel(self.rows(), self.width, |x, y, pixel| {
-            let mut depth = pixel.depth;
+            let depth = pixel.depth;
             let color = match shading.scene.shading {
                 ShadingFrequency::Vertex => pixel.interpolate(|s| s.color),
                 ShadingFrequency::Fragment | ShadingFrequency::Normals => {
                     let chord = pixel.interpolate(|s| s.position);
                     let (position, normal) = match &exact {
-                        Some(surface) => {
-                            let Some(hit) = surface.point(shading.view, chord, pixel.interpolate(|s| s.surface)) else {
-                                return;
-                            };
-                            if surface.depth_from_hit() {
-                                let clip = shading.view.clip(hit.0);
-                                depth = clip.z / clip.w;
-                            }
-                            hit
-                        }
+                        Some(surface) => surface.point(shading.view, chord, pixel.interpolate(|s| s.surface)),
                         None => (chord, pixel.interpolate(|s| s.normal)),
                     };
                     shading.fragment_colour(material, position, normal)

@@ -9,8 +9,8 @@ pub mod gpu;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
-    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, exact_sphere_point, plane, ray_triangle, sphere,
-    sphere_hull, teapot, teapot_chord_sag, teapot_patches,
+    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, plane, ray_triangle, sphere, sphere_fragment_point, teapot,
+    teapot_chord_sag, teapot_patches,
 };
 use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Projection, Scene, Shape, Tessellation};
 use crate::shading::Material;
@@ -179,7 +179,6 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
     let object = &scene.objects[index];
     let level = match object.tessellation {
         Tessellation::Level(level) => level,
-        Tessellation::Auto if ray_casts_sphere(scene, index) => i64::from(SPHERE_HULL_BANDS),
         Tessellation::Auto => {
             let radius = curvature_radius(object.shape) * object.transform().max_scale();
             let pixels = view.projected_radius(object.translate, radius).max(1.0);
@@ -287,16 +286,11 @@ pub fn object_in_view(scene: &Scene, index: usize, view: &View) -> bool {
     )
 }
 
-/// The object's mesh in its own space at `level`: the hull of a ray-cast sphere, else
-/// [`vertex_mesh`].
+/// The object's mesh in its own space at `level` (see [`vertex_mesh`]).
 #[must_use]
 pub fn object_mesh(scene: &Scene, index: usize, level: u32) -> Mesh {
     let object = &scene.objects[index];
-    if ray_casts_sphere(scene, index) {
-        sphere_hull(level)
-    } else {
-        vertex_mesh(object.shape, object.normals, level)
-    }
+    vertex_mesh(object.shape, object.normals, level)
 }
 
 /// A shape's mesh at `level` with the vertex normals of method `normals` (exact means the
@@ -341,16 +335,6 @@ pub fn check_frame_budget(scene: &Scene, width: u32, height: u32) -> Result<usiz
         ));
     }
     Ok(total)
-}
-
-/// Bands of the hull a ray-cast sphere is drawn on at `"auto"` (224 triangles).
-pub const SPHERE_HULL_BANDS: u32 = 8;
-
-/// Whether object `index` is a sphere ray-cast on its hull (exact normals per fragment).
-#[must_use]
-pub fn ray_casts_sphere(scene: &Scene, index: usize) -> bool {
-    let object = &scene.objects[index];
-    object.shape == Shape::Sphere && object.normals == NormalMethod::Exact && scene.shading.per_fragment()
 }
 
 /// One object ready to draw: its world-space mesh and its material.
@@ -411,15 +395,15 @@ impl ExactSurface {
     }
 
     /// The world point and normal to shade where the view ray through the mesh point `chord`
-    /// (world space) meets the surface: the sphere is ray-cast on its hull (`None` where the
-    /// ray misses it), the teapot's patch refined from the interpolated (u, v, patch)
-    /// `surface`. See [`exact_sphere_point`] and [`exact_patch_point`].
+    /// (world space) meets the surface: the sphere by ray/sphere, the teapot's patch refined
+    /// from the interpolated (u, v, patch) `surface`. See [`sphere_fragment_point`] and
+    /// [`exact_patch_point`].
     #[must_use]
-    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3) -> Option<(Vec3, Vec3)> {
+    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3) -> (Vec3, Vec3) {
         let o = self.object_from_world.transform_point3(chord);
         let d = self.object_from_world.transform_vector3(view.ray_direction(chord));
         let point = match self.shape {
-            Shape::Sphere => exact_sphere_point(o, d)?,
+            Shape::Sphere => sphere_fragment_point(o, d),
             Shape::Teapot => {
                 let patches = teapot_patches();
                 let patch = &patches[(surface.z.round().max(0.0) as usize).min(patches.len() - 1)];
@@ -430,16 +414,10 @@ impl ExactSurface {
                 normal: crate::geometry::plane_normal(),
             },
         };
-        Some((
+        (
             self.world_from_object.transform_point3(point.position),
             self.normal_matrix * point.normal,
-        ))
-    }
-
-    /// Whether the depth comes from the hit rather than the mesh (the sphere's hull).
-    #[must_use]
-    pub fn depth_from_hit(&self) -> bool {
-        self.shape == Shape::Sphere
+        )
     }
 }
 
@@ -483,10 +461,9 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
         }
     }
     let (_, index, point, normal, surface) = best?;
-    match ExactSurface::of(scene, index) {
-        Some(exact) => exact
-            .point(view, point, surface)
-            .map(|(position, normal)| (index, position, normal)),
-        None => Some((index, point, normal)),
-    }
+    let (position, normal) = match ExactSurface::of(scene, index) {
+        Some(exact) => exact.point(view, point, surface),
+        None => (point, normal),
+    };
+    Some((index, position, normal))
 }

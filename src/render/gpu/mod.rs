@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use wgpu::util::DeviceExt as _;
 
 use crate::geometry::NormalMethod;
-use crate::render::{View, object_in_view, object_mesh, ray_casts_sphere, tessellation_level};
+use crate::render::{View, object_in_view, object_mesh, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFrame, GpuLight, GpuObject};
 
@@ -414,13 +414,10 @@ impl MeshRenderer {
             }
             let level = tessellation_level(scene, index, view);
             // Meshes are shared by every object that would build the same one: the plane's
-            // does not depend on the method, the teapot's is the same for exact and gradient,
-            // the exact sphere's is its hull per fragment and the gradient mesh per vertex.
+            // does not depend on the method, and exact normals draw the gradient mesh.
             let normals = match (object.shape, object.normals) {
-                (Shape::Plane, _) | (Shape::Teapot, NormalMethod::Exact) => NormalMethod::Gradient,
-                (Shape::Teapot, n) => n,
-                (Shape::Sphere, NormalMethod::Exact) if !ray_casts_sphere(scene, index) => NormalMethod::Gradient,
-                (Shape::Sphere, n) => n,
+                (Shape::Plane, _) | (_, NormalMethod::Exact) => NormalMethod::Gradient,
+                (_, n) => n,
             };
             let key = MeshKey {
                 shape: object.shape,
@@ -488,7 +485,7 @@ enum Surface {
     /// Interpolated from the vertices.
     #[default]
     Interpolated,
-    /// The exact sphere, ray-cast on its hull with the depth of the hit (`fs_sphere_cast`).
+    /// The exact sphere: each fragment's view ray against the sphere (`fs_sphere_exact`).
     ExactSphere,
     /// The exact teapot patch, by ray/patch Newton steps (`fs_fragment_exact`).
     ExactTeapot,
@@ -515,7 +512,7 @@ fn build_pipeline(
     let (vs, fs) = match (key.frequency, key.surface) {
         (ShadingFrequency::Vertex, _) => ("vs_vertex_lit", "fs_vertex_lit"),
         (_, Surface::Interpolated) => ("vs_fragment_lit", "fs_fragment_lit"),
-        (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_cast"),
+        (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_exact"),
         (_, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
     };
     let [model, convention, viewer] = key.flags.map(f64::from);
