@@ -614,7 +614,11 @@ impl Scene {
     /// The scene as TOML text in the file format.
     #[must_use]
     pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).expect("every scene field serializes to TOML")
+        let body = toml::to_string(self).expect("every scene field serializes to TOML");
+        format!(
+            "# A scene written by shading-explorer {}: the format is in README.md, \"Scene files\".\n{body}",
+            env!("CARGO_PKG_VERSION")
+        )
     }
 }
 

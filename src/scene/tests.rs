@@ -339,3 +339,40 @@ fn messages_name_the_key_the_table_kind_and_cut_long_quotes() {
         "{error}"
     );
 }
+
+#[test]
+fn a_saved_scene_reads_like_a_shipped_one_and_loads_back() {
+    let text = Scene::default().to_toml();
+    assert!(text.starts_with("# A scene written by shading-explorer"), "{text}");
+    assert!(
+        text.contains("background = [0.08, 0.08, 0.08]\n"),
+        "vectors on one line: {text}"
+    );
+    assert!(text.lines().count() < 50, "{} lines:\n{text}", text.lines().count());
+    let order: Vec<usize> = ["model = ", "[camera]", "[[lights]]", "[[objects]]"]
+        .iter()
+        .map(|key| text.find(key).unwrap_or_else(|| panic!("{key} in {text}")))
+        .collect();
+    assert!(
+        order.windows(2).all(|w| w[0] < w[1]),
+        "the shipped files' order: {text}"
+    );
+    // Non-default scenes: fixed levels, directional lights, every normal method, term switches.
+    let mut scene = parse(include_str!("../../scenes/redbook-teapots.toml"), "plate").expect("shipped");
+    scene.exposure = 4.0;
+    scene.terms.specular = false;
+    for (k, &method) in Shape::Sphere.normal_methods().iter().enumerate() {
+        let mut object = ObjectSpec {
+            normals: method,
+            tessellation: Tessellation::Level(3 + k as i64),
+            ..ObjectSpec::default()
+        };
+        object.material.halfway_ratio = Some(2.0);
+        scene.objects.push(object);
+    }
+    scene.lights[0].terms = Some(LightTermSwitches {
+        diffuse: false,
+        ..LightTermSwitches::default()
+    });
+    assert_eq!(parse(&scene.to_toml(), "round trip").expect("loads back"), scene);
+}
