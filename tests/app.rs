@@ -108,6 +108,11 @@ fn moving_the_shininess_slider_changes_alpha_and_uniforms() {
 fn choosing_a_preset_sets_the_material() {
     let Some(mut harness) = harness() else { return };
     harness.run();
+    // Below the fold at this window size: scroll to it, as a user would.
+    harness.get_by_role_and_label(Role::ComboBox, "preset").scroll_to_me();
+    for _ in 0..8 {
+        harness.step();
+    }
     harness.get_by_role_and_label(Role::ComboBox, "preset").click();
     harness.run();
     harness.get_by_label("ruby").click();
@@ -658,4 +663,190 @@ fn an_unreadable_session_scene_is_kept_and_not_overwritten_until_an_edit() {
     let aside = std::fs::read_to_string(dir.join("session-scene.unreadable.toml")).expect("kept beside");
     assert_eq!(aside, "model = \"gouraud\"\n");
     std::fs::remove_dir_all(dir).ok();
+}
+
+/// Steps enough frames for an edit to settle into an undo step (the harness's clock runs
+/// 0.25 s a frame; a step is made after 0.5 s without change).
+fn let_settle(harness: &mut Harness<'static, ExplorerApp>) {
+    for _ in 0..4 {
+        harness.step();
+    }
+}
+
+#[test]
+fn undo_and_redo_step_through_edits_and_a_drag_is_one_step() {
+    use egui::{Key, Modifiers};
+    let Some(mut harness) = harness() else { return };
+    let_settle(&mut harness);
+    let alpha = |h: &Harness<'static, ExplorerApp>| h.state().scene.objects[0].material().shininess;
+    let (start_alpha, start_model) = (alpha(&harness), harness.state().scene.model);
+    harness.get_by_label("Phong (v·r)^α").click();
+    let_settle(&mut harness);
+    // A drag: the slider moves on four frames in a row, then rests.
+    for value in [100.0, 200.0, 300.0, 500.0] {
+        harness
+            .get_by_role_and_label(Role::Slider, "α")
+            .set_value_accesskit(value);
+        harness.step();
+    }
+    let_settle(&mut harness);
+    assert!((alpha(&harness) - 500.0).abs() < 1.0);
+    let camera = harness.state().scene.camera;
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.step();
+    assert_eq!(alpha(&harness), start_alpha, "the whole drag undone at once");
+    assert_eq!(harness.state().scene.model, Model::Phong, "the edit before it stays");
+    assert_eq!(harness.state().scene.camera, camera, "undo leaves the view alone");
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    harness.step();
+    assert_eq!(harness.state().scene.model, start_model, "the model edit undone");
+    harness.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    harness.step();
+    assert_eq!(harness.state().scene.model, Model::Phong, "redo");
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::Y);
+    harness.step();
+    assert!((alpha(&harness) - 500.0).abs() < 1.0, "redo again brings the drag back");
+}
+
+#[test]
+fn shortcuts_switch_the_model_and_shading_hide_the_panel_and_open_help() {
+    use egui::Key;
+    use shading_explorer::scene::ShadingFrequency;
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.key_press(Key::M);
+    harness.step();
+    assert_eq!(harness.state().scene.model, Model::Phong, "M");
+    harness.key_press(Key::V);
+    harness.step();
+    assert_eq!(harness.state().scene.shading, ShadingFrequency::Vertex, "V");
+    harness.key_press(Key::F1);
+    harness.step();
+    harness.step();
+    harness.get_by_label_contains("Ctrl+Shift+Z");
+    harness.get_by_label_contains("zoom the whole UI");
+    harness.key_press(Key::P);
+    harness.step();
+    assert!(!harness.state().panel_shown);
+    assert!(harness.query_by_label("Scene file").is_none(), "the panel is hidden");
+    harness.key_press(Key::P);
+    harness.step();
+    // Presentation mode: larger UI, light theme, no panel; F11 again goes back.
+    harness.key_press(Key::F11);
+    harness.step();
+    assert!(harness.state().presentation);
+    assert!((harness.ctx.zoom_factor() - 1.6).abs() < 1e-6);
+    assert_eq!(harness.ctx.theme(), egui::Theme::Light);
+    assert!(
+        harness.query_by_label("Scene file").is_none(),
+        "no panel while presenting"
+    );
+    harness.key_press(Key::F11);
+    harness.step();
+    assert_eq!(harness.ctx.zoom_factor(), 1.0);
+    assert_eq!(harness.ctx.theme(), egui::Theme::Dark);
+    harness.get_by_label("Scene file");
+}
+
+/// A file dropped on the window, as egui-winit hands it over.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn a_dropped_scene_loads_names_the_title_and_asks_before_discarding_edits() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    let plane = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/plane.toml");
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(plane.clone())));
+    harness.run();
+    let app = harness.state();
+    assert_eq!(
+        app.scene.objects[0].shape,
+        shading_explorer::scene::Shape::Plane,
+        "{}",
+        app.status
+    );
+    assert_eq!(app.window_title(), "plane.toml - shading-explorer");
+    // An edit marks the title, and dropping a file now asks first.
+    harness.get_by_label("Blinn (n·h)^β").click();
+    harness.run();
+    assert_eq!(harness.state().window_title(), "plane.toml * - shading-explorer");
+    let sphere = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere.toml");
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(sphere)));
+    harness.run();
+    assert_eq!(
+        harness.state().scene.objects[0].shape,
+        shading_explorer::scene::Shape::Plane,
+        "not yet"
+    );
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    assert_eq!(harness.state().scene.model, Model::Blinn, "the edit is kept");
+    harness.state_mut().load_file();
+    harness.run();
+    harness.get_by_label("Discard and load").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene.objects[0].shape,
+        shading_explorer::scene::Shape::Sphere
+    );
+    assert_eq!(harness.state().window_title(), "sphere.toml - shading-explorer");
+}
+
+#[test]
+fn a_modified_preset_says_so_and_a_field_resets_to_its_default() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    harness.state_mut().scene.objects[0].material.diffuse = Some(glam::Vec3::new(0.1, 0.2, 0.3));
+    harness.run();
+    let combo = harness.get_by_role_and_label(Role::ComboBox, "preset");
+    assert_eq!(combo.value().as_deref(), Some("gold (modified)"), "{combo:?}");
+    harness.get_by_role_and_label(Role::Label, "k_d").scroll_to_me();
+    harness.run();
+    harness.get_by_role_and_label(Role::Label, "k_d").click_secondary();
+    harness.run();
+    harness.get_by_label_contains("Reset to the default (0.75164").click();
+    harness.run();
+    let gold = shading_explorer::scene::preset_material("gold").expect("known");
+    assert_eq!(
+        harness.state().scene.objects[0].material().diffuse,
+        gold.diffuse,
+        "k_d back to gold's"
+    );
+    harness.state_mut().scene.lights[0].diffuse = glam::Vec3::splat(7.0);
+    harness.run();
+    harness.get_by_role_and_label(Role::Label, "I_d").scroll_to_me();
+    harness.run();
+    harness.get_by_role_and_label(Role::Label, "I_d").click_secondary();
+    harness.run();
+    harness.get_by_label("Reset to the default (1, 1, 1)").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene.lights[0].diffuse,
+        shading_explorer::scene::LightSpec::default().diffuse
+    );
+    harness.state_mut().scene.objects[0].material.shininess = Some(3.0);
+    harness.run();
+    harness.get_by_label("reset").click();
+    harness.run();
+    assert_eq!(
+        harness.state().scene.objects[0].material,
+        shading_explorer::scene::MaterialSpec::from_preset("gold"),
+        "every field back to the preset's"
+    );
 }

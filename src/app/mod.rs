@@ -3,6 +3,7 @@
 
 mod ab;
 mod drawer;
+mod editing;
 mod hedgehog;
 mod inspector;
 mod panel;
@@ -94,6 +95,22 @@ pub struct ExplorerApp {
     saved: Option<saved::SavedScene>,
     /// The scene as the session began, to tell an edited scene from the one shown at start.
     initial_scene: Scene,
+    /// Undo and redo of scene edits.
+    history: editing::History,
+    /// The scene as last loaded or saved, for the title's unsaved mark.
+    clean: editing::Edit,
+    /// The file the scene was last loaded from or saved to.
+    scene_file: Option<String>,
+    /// The title last sent to the window.
+    title: String,
+    /// A load that waits for the user to discard unsaved edits.
+    pending_load: Option<PathBuf>,
+    /// Whether the side panel shows (P).
+    pub panel_shown: bool,
+    /// Presentation mode (F11): large UI, light theme, no panel.
+    pub presentation: bool,
+    /// Whether the shortcuts window is open (F1).
+    pub help_open: bool,
 }
 
 /// Width of the inspector window, in points.
@@ -215,6 +232,14 @@ impl ExplorerApp {
             home_camera: scene.camera,
             drawn: Arc::new(scene.clone()),
             initial_scene: scene.clone(),
+            history: editing::History::default(),
+            clean: editing::Edit(Arc::new(scene.clone())),
+            scene_file: options.scene.as_ref().map(|p| p.display().to_string()),
+            title: String::new(),
+            pending_load: None,
+            panel_shown: true,
+            presentation: false,
+            help_open: false,
             saved,
             scene,
             selected_object: 0,
@@ -246,14 +271,120 @@ impl ExplorerApp {
     }
 
     /// Loads the scene in the file box; a bad file leaves the current scene and shows why.
+    /// With unsaved edits it first asks whether to discard them.
     pub fn load_file(&mut self) {
-        match scene::load(std::path::Path::new(&self.file_path)) {
+        let path = PathBuf::from(&self.file_path);
+        if self.unsaved() {
+            self.pending_load = Some(path);
+        } else {
+            self.load_now(&path);
+        }
+    }
+
+    /// Loads `path` at once.
+    fn load_now(&mut self, path: &std::path::Path) {
+        match scene::load(path) {
             Ok(scene) => {
+                self.file_path = path.display().to_string();
+                self.clean = editing::Edit(Arc::new(scene.clone()));
+                self.scene_file = Some(self.file_path.clone());
                 self.set_scene(scene);
                 self.status = format!("loaded {}", self.file_path);
             }
             Err(e) => self.status = e.to_string(),
         }
+    }
+
+    /// Whether the scene has edits not in the file it came from (the camera aside).
+    #[must_use]
+    pub fn unsaved(&self) -> bool {
+        self.clean != editing::Edit(Arc::new(self.scene.clone()))
+    }
+
+    /// Carries out a shortcut's action.
+    fn act(&mut self, action: editing::Action, ctx: &egui::Context) {
+        use editing::Action;
+        match action {
+            Action::Undo => {
+                if let Some(scene) = self.history.undo(&self.drawn) {
+                    self.scene = scene;
+                }
+            }
+            Action::Redo => {
+                if let Some(scene) = self.history.redo(&self.drawn) {
+                    self.scene = scene;
+                }
+            }
+            Action::Open => self.load_file(),
+            Action::Save => self.save_file(),
+            Action::ResetView => self.scene.camera = self.home_camera,
+            Action::SwitchModel => {
+                self.scene.model = match self.scene.model {
+                    crate::shading::Model::Phong => crate::shading::Model::Blinn,
+                    crate::shading::Model::Blinn => crate::shading::Model::Phong,
+                };
+            }
+            Action::SwitchShading => {
+                self.scene.shading = match self.scene.shading {
+                    scene::ShadingFrequency::Vertex => scene::ShadingFrequency::Fragment,
+                    _ => scene::ShadingFrequency::Vertex,
+                };
+            }
+            Action::Screenshot => {
+                let path = PathBuf::from(&self.screenshot_path);
+                self.status = match self.screenshot(&path) {
+                    Ok(()) => format!("wrote {}", path.display()),
+                    Err(e) => format!("{e:#}"),
+                };
+            }
+            Action::TogglePanel => self.panel_shown = !self.panel_shown,
+            Action::Presentation => {
+                self.presentation = !self.presentation;
+                editing::set_presentation(ctx, self.presentation);
+            }
+            Action::Help => self.help_open = !self.help_open,
+        }
+    }
+
+    /// The shortcuts window, the question before a load discards edits, and the title.
+    fn editing_windows(&mut self, ctx: &egui::Context) {
+        let mut open = self.help_open;
+        egui::Window::new("Keyboard shortcuts").open(&mut open).show(ctx, |ui| {
+            for line in editing::help_lines() {
+                ui.monospace(line);
+            }
+        });
+        self.help_open = open;
+        if let Some(path) = self.pending_load.clone() {
+            egui::Window::new("Discard unsaved edits?")
+                .collapsible(false)
+                .show(ctx, |ui| {
+                    ui.label(format!(
+                        "Loading {} replaces the scene, whose edits are not saved.",
+                        path.display()
+                    ));
+                    ui.horizontal(|ui| {
+                        if ui.button("Discard and load").clicked() {
+                            self.pending_load = None;
+                            self.load_now(&path);
+                        }
+                        if ui.button("Cancel").clicked() {
+                            self.pending_load = None;
+                        }
+                    });
+                });
+        }
+        let title = editing::title(self.scene_file.as_deref(), self.unsaved());
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    /// The window's title as last set (the scene's name and the unsaved mark).
+    #[must_use]
+    pub fn window_title(&self) -> &str {
+        &self.title
     }
 
     /// Writes the scene for the next session (eframe asks on exit and every 30 s); a failure
@@ -275,7 +406,11 @@ impl ExplorerApp {
             return;
         }
         self.status = match scene::save(&self.scene, std::path::Path::new(&self.file_path)) {
-            Ok(()) => format!("saved {}", self.file_path),
+            Ok(()) => {
+                self.clean = editing::Edit(Arc::new(self.scene.clone()));
+                self.scene_file = Some(self.file_path.clone());
+                format!("saved {}", self.file_path)
+            }
             Err(e) => format!("cannot save {}: {e}", self.file_path),
         };
     }
@@ -319,6 +454,11 @@ impl ExplorerApp {
         if stale {
             if probe.object >= self.drawn.objects.len() {
                 return;
+            }
+            // A newly clicked object becomes the panel's selection (on the plate: its teapot
+            // and material).
+            if self.inspection.as_ref().is_none_or(|i| i.probe != probe) {
+                self.selected_object = probe.object;
             }
             let material = self.drawn.material(probe.object);
             let lights = self.drawn.lights();
@@ -460,16 +600,29 @@ impl ExplorerApp {
 impl eframe::App for ExplorerApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.frames += 1;
-        egui::Panel::left("parameters")
-            .resizable(true)
-            .default_size(330.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| panel::parameters_ui(self, ui));
-            });
+        let ctx = ui.ctx().clone();
+        for action in editing::pressed(&ctx) {
+            self.act(action, &ctx);
+        }
+        if let Some(path) = editing::dropped_scene(&ctx) {
+            self.file_path = path.display().to_string();
+            self.load_file();
+        }
+        if self.panel_shown && !self.presentation {
+            egui::Panel::left("parameters")
+                .resizable(true)
+                .default_size(330.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical()
+                        .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+                        .show(ui, |ui| panel::parameters_ui(self, ui));
+                });
+        }
         egui::CentralPanel::default().show(ui, |ui| {
             if *self.drawn != self.scene {
                 self.drawn = Arc::new(self.scene.clone());
             }
+            self.history.feed(ui.input(|i| i.time), &self.drawn);
             match self.viewport.as_mut() {
                 Some(viewport) => {
                     self.ab.controls(ui, &mut self.scene);
@@ -481,7 +634,7 @@ impl eframe::App for ExplorerApp {
                 }
             }
         });
-        let ctx = ui.ctx().clone();
+        self.editing_windows(&ctx);
         self.inspector_ui(&ctx);
         self.vectors_overlay(&ctx);
         if let Some(viewport) = self.viewport.as_ref() {

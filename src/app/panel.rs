@@ -38,19 +38,39 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         ui.text_edit_singleline(&mut app.file_path).labelled_by(label.id);
     });
     ui.horizontal(|ui| {
-        if ui.button("Load").clicked() {
+        if ui
+            .button("Load")
+            .on_hover_text("Ctrl+O; or drop a .toml file on the window")
+            .clicked()
+        {
             app.load_file();
         }
-        if ui.button("Save").clicked() {
+        if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
             app.save_file();
         }
-        let button = ui.button("Screenshot");
+        let (can_undo, can_redo) = (app.history.can_undo(&app.drawn), app.history.can_redo(&app.drawn));
+        if ui
+            .add_enabled(can_undo, egui::Button::new("Undo"))
+            .on_hover_text("Ctrl+Z")
+            .clicked()
+        {
+            app.act(super::editing::Action::Undo, ui.ctx());
+        }
+        if ui
+            .add_enabled(can_redo, egui::Button::new("Redo"))
+            .on_hover_text("Ctrl+Shift+Z or Ctrl+Y")
+            .clicked()
+        {
+            app.act(super::editing::Action::Redo, ui.ctx());
+        }
+        if ui.button("Help").on_hover_text("F1: the keyboard shortcuts").clicked() {
+            app.help_open = true;
+        }
+    });
+    ui.horizontal(|ui| {
+        let button = ui.button("Screenshot").on_hover_text("F12");
         if button.clicked() {
-            let path = std::path::PathBuf::from(&app.screenshot_path);
-            app.status = match app.screenshot(&path) {
-                Ok(()) => format!("wrote {}", path.display()),
-                Err(e) => format!("{e:#}"),
-            };
+            app.act(super::editing::Action::Screenshot, ui.ctx());
         }
         ui.text_edit_singleline(&mut app.screenshot_path).labelled_by(button.id);
     });
@@ -112,11 +132,23 @@ fn swatch(ui: &mut egui::Ui, color: Vec3, tooltip: &str) {
     response.on_hover_text(tooltip);
 }
 
-/// R, G and B of `value` as three numbers in [0, `max`] (the validator's range), with a swatch.
-fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, tooltip: &str) {
+/// R, G and B of `value` as three numbers in [0, `max`] (the validator's range), with a swatch;
+/// double-clicking the label, or its right-click menu, resets the value to `default`.
+fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, tooltip: &str, default: Vec3) {
     ui.horizontal(|ui| {
-        let name = ui.label(label);
-        name.clone().on_hover_text(tooltip);
+        let name = ui.add(egui::Label::new(label).sense(egui::Sense::click()));
+        let reset_text = format!("Reset to the default ({}, {}, {})", default.x, default.y, default.z);
+        if name.double_clicked() {
+            *value = default;
+        }
+        name.clone()
+            .on_hover_text(format!("{tooltip}\n(double-click or right-click: reset)"))
+            .context_menu(|ui| {
+                if ui.button(&reset_text).clicked() {
+                    *value = default;
+                    ui.close();
+                }
+            });
         swatch(ui, *value / value.max_element().max(1.0), tooltip);
         for (c, channel) in [&mut value.x, &mut value.y, &mut value.z]
             .into_iter()
@@ -130,13 +162,13 @@ fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, toolt
 }
 
 /// A coefficient k in [0, 1] per channel.
-fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str) {
-    channels_ui(ui, label, value, 1.0, tooltip);
+fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str, default: Vec3) {
+    channels_ui(ui, label, value, 1.0, tooltip, default);
 }
 
 /// An intensity I: R, G and B in [0, MAX_INTENSITY], with a swatch of its hue.
-fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str) {
-    channels_ui(ui, label, value, scene::MAX_INTENSITY, tooltip);
+fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str, default: Vec3) {
+    channels_ui(ui, label, value, scene::MAX_INTENSITY, tooltip, default);
 }
 
 fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64) {
@@ -177,8 +209,15 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
         "A (global ambient)",
         &mut scene.global_ambient,
         "A: the global ambient light, added as k_a A to every object",
+        Scene::default().global_ambient,
     );
-    rgb_ui(ui, "background", &mut scene.background, "the colour where no object is");
+    rgb_ui(
+        ui,
+        "background",
+        &mut scene.background,
+        "the colour where no object is",
+        Scene::default().background,
+    );
     terms_ui(ui, &mut scene.terms);
     ui.horizontal(|ui| {
         let label = ui.label("exposure");
@@ -298,18 +337,21 @@ fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         "I_a",
         &mut light.ambient,
         "I_a: ambient intensity, lighting k_a I_a",
+        LightSpec::default().ambient,
     );
     intensity_ui(
         ui,
         "I_d",
         &mut light.diffuse,
         "I_d: diffuse intensity, lighting k_d I_d max(l·n, 0)",
+        LightSpec::default().diffuse,
     );
     intensity_ui(
         ui,
         "I_s",
         &mut light.specular,
         "I_s: specular intensity, lighting k_s I_s max(v·r, 0)^α",
+        LightSpec::default().specular,
     );
     let mut switches = light.terms.unwrap_or_default();
     ui.horizontal(|ui| {
@@ -580,41 +622,63 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
         .unwrap_or_else(|| scene::preset_material(scene::DEFAULT_PRESET).expect("the default preset exists"));
     let current = spec.preset.clone().unwrap_or_else(|| scene::DEFAULT_PRESET.to_owned());
     let mut chosen = current.clone();
-    egui::ComboBox::from_label("preset")
-        .selected_text(&current)
-        .show_ui(ui, |ui| {
-            for name in scene::preset_names() {
-                ui.selectable_value(&mut chosen, name.to_owned(), name);
-            }
-        });
-    if chosen != current {
+    // Modified: any field set over the preset's own.
+    let modified = MaterialSpec {
+        preset: None,
+        ..spec.clone()
+    } != MaterialSpec::default();
+    let shown = if modified {
+        format!("{current} (modified)")
+    } else {
+        current.clone()
+    };
+    let mut reset = false;
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_label("preset")
+            .selected_text(shown)
+            .show_ui(ui, |ui| {
+                for name in scene::preset_names() {
+                    ui.selectable_value(&mut chosen, name.to_owned(), name);
+                }
+            });
+        reset = ui
+            .add_enabled(modified, egui::Button::new("reset"))
+            .on_hover_text(format!("Every field back to {current}'s"))
+            .clicked();
+    });
+    if reset || chosen != current {
         *spec = MaterialSpec::from_preset(&chosen);
         return;
     }
     let before = material;
+    let preset = scene::preset_material(&current).unwrap_or(before);
     rgb_ui(
         ui,
         "k_a",
         &mut material.ambient,
         "k_a: ambient reflection, in k_a I_a and k_a A",
+        preset.ambient,
     );
     rgb_ui(
         ui,
         "k_d",
         &mut material.diffuse,
         "k_d: diffuse reflection, in k_d I_d max(l·n, 0)",
+        preset.diffuse,
     );
     rgb_ui(
         ui,
         "k_s",
         &mut material.specular,
         "k_s: specular reflection, in k_s I_s max(v·r, 0)^α",
+        preset.specular,
     );
     rgb_ui(
         ui,
         "emission",
         &mut material.emission,
         "e: light the surface gives off, added unlit",
+        preset.emission,
     );
     ui.add(
         egui::Slider::new(&mut material.shininess, 0.0..=scene::MAX_EXPONENT)
