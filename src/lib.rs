@@ -6,6 +6,8 @@ pub mod app;
 pub mod cli;
 pub mod geometry;
 pub mod io;
+pub mod math;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod shading;

@@ -118,7 +118,7 @@ const INSPECTOR_WIDTH: f32 = 540.0;
 
 /// The inspected point, the scene it was evaluated in, its breakdown and the breakdown as text.
 struct Inspection {
-    probe: crate::cli::Probe,
+    probe: crate::report::Probe,
     scene: Arc<Scene>,
     breakdown: crate::shading::Breakdown,
     /// The breakdown at full precision, as `eval` prints it.
@@ -464,7 +464,7 @@ impl ExplorerApp {
             let lights = self.drawn.lights();
             let breakdown =
                 crate::shading::evaluate(&self.drawn.lighting(&lights), &material, probe.position, probe.normal);
-            let text = crate::cli::to_text(&self.drawn, &lights, &material, &probe, &breakdown);
+            let text = crate::report::to_text(&self.drawn, &lights, &material, &probe, &breakdown);
             let mut table = inspector::table(
                 &lights,
                 &material,

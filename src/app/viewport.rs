@@ -87,7 +87,7 @@ pub struct Viewport {
     pub frame_ms: f64,
     triangles: usize,
     /// The surface point last clicked, for the inspector.
-    pub inspected: Option<crate::cli::Probe>,
+    pub inspected: Option<crate::report::Probe>,
     log: Option<(std::fs::File, Instant)>,
     /// Why the last picture could not be read back, if it could not.
     error: Option<String>,
@@ -276,7 +276,7 @@ impl Viewport {
         {
             let local = (at - rect.min) * ui.ctx().pixels_per_point();
             self.inspected = crate::render::pick(drawn, &view, local.x, local.y).map(|(object, position, normal)| {
-                crate::cli::Probe {
+                crate::report::Probe {
                     position,
                     normal,
                     object,

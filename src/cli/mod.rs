@@ -10,7 +10,7 @@ mod render;
 pub use bench::{BenchArgs, bench};
 pub use chart::{ChartArgs, ChartKind, chart};
 pub use compare::{CompareArgs, compare};
-pub use eval::{EvalArgs, Probe, eval, to_text};
+pub use eval::{EvalArgs, eval};
 pub use gallery::{GalleryArgs, gallery};
 pub use render::{Backend, RenderArgs, open_gpu, render, render_image};
 

@@ -36,14 +36,14 @@ pub fn partials_degenerate(d: &SurfaceDerivatives) -> bool {
 #[must_use]
 pub fn parametric_normal(d: &SurfaceDerivatives, inward: Vec2) -> Option<Vec3> {
     if !partials_degenerate(d) {
-        return crate::shading::safe_normalize(d.du.cross(d.dv));
+        return crate::math::safe_normalize(d.du.cross(d.dv));
     }
     let limit = if d.dv.length_squared() < d.du.length_squared() {
         inward.x * d.du.cross(d.duv)
     } else {
         inward.y * d.duv.cross(d.dv)
     };
-    crate::shading::safe_normalize(limit)
+    crate::math::safe_normalize(limit)
 }
 
 /// The point at t on the cubic Bezier curve with control points `c`, by repeated interpolation.

@@ -76,7 +76,7 @@ pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Option<Vec3> {
     if cross.length() <= DEGENERATE_TRIANGLE * longest {
         return None;
     }
-    crate::shading::safe_normalize(cross)
+    crate::math::safe_normalize(cross)
 }
 
 impl Mesh {
@@ -129,7 +129,7 @@ impl Mesh {
             }
         }
         for (p, n) in self.positions.iter().zip(self.normals.iter_mut()) {
-            if let Some(average) = sums.get(&key(*p)).copied().and_then(crate::shading::safe_normalize) {
+            if let Some(average) = sums.get(&key(*p)).copied().and_then(crate::math::safe_normalize) {
                 *n = average;
             }
         }
@@ -167,7 +167,7 @@ impl Mesh {
             normals: self
                 .normals
                 .iter()
-                .map(|&n| crate::shading::safe_normalize(normal_matrix * n).unwrap_or(n))
+                .map(|&n| crate::math::safe_normalize(normal_matrix * n).unwrap_or(n))
                 .collect(),
             indices: self.indices.clone(),
             surface: self.surface.clone(),

@@ -7,20 +7,7 @@
 
 use glam::Vec3;
 
-/// Unit vector along `v`, or `None` when `v` is zero, not finite, or too small to have a direction.
-///
-/// Scales by the largest component first, so vectors whose squared length would overflow or
-/// underflow f32 (|v| near 1e20 or 1e-20) still normalize correctly.
-#[inline]
-#[must_use]
-pub fn safe_normalize(v: Vec3) -> Option<Vec3> {
-    let largest = v.abs().max_element();
-    if !(largest > 0.0 && v.is_finite()) {
-        return None;
-    }
-    let scaled = v / largest;
-    Some(scaled / scaled.length())
-}
+pub use crate::math::safe_normalize;
 
 /// Length of `v`, computed without overflow for large finite components.
 #[inline]
