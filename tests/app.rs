@@ -9,14 +9,7 @@ use shading_explorer::shading::Model;
 /// The app in a wgpu-backed harness; `None` (after saying why) without an adapter, unless
 /// SHADING_EXPLORER_REQUIRE_GPU=1 makes that a failure.
 fn harness() -> Option<Harness<'static, ExplorerApp>> {
-    if let Err(e) = shading_explorer::render::gpu::GpuContext::new() {
-        assert!(
-            std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_none_or(|v| v != "1"),
-            "SHADING_EXPLORER_REQUIRE_GPU=1 but {e}"
-        );
-        eprintln!("skipping UI test: {e}");
-        return None;
-    }
+    shading_explorer::render::gpu::or_skip(shading_explorer::render::gpu::GpuContext::new())?;
     Some(
         Harness::builder()
             .with_size(egui::vec2(1100.0, 900.0))
@@ -625,8 +618,8 @@ fn switching_the_specular_term_off_changes_the_pixels_as_the_core_predicts() {
 
 #[test]
 fn an_unreadable_session_scene_is_kept_and_not_overwritten_until_an_edit() {
-    if shading_explorer::render::gpu::GpuContext::new().is_err() {
-        return eprintln!("skipping UI test: no adapter");
+    if shading_explorer::render::gpu::or_skip(shading_explorer::render::gpu::GpuContext::new()).is_none() {
+        return;
     }
     let dir = std::env::temp_dir().join(format!("shading-explorer-session-{}", std::process::id()));
     std::fs::remove_dir_all(&dir).ok();

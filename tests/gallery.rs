@@ -51,12 +51,8 @@ fn every_case_has_a_one_line_explanation() {
 
 #[test]
 fn every_case_renders_the_same_on_gpu_and_cpu() {
-    let Ok(mut gpu) = Offscreen::new() else {
-        assert!(
-            std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_none_or(|v| v != "1"),
-            "no GPU adapter"
-        );
-        return eprintln!("skipping GPU part: no adapter");
+    let Some(mut gpu) = shading_explorer::render::gpu::or_skip(Offscreen::new()) else {
+        return;
     };
     for name in NAMES {
         let scene = gallery(name);

@@ -21,16 +21,7 @@ use shading_explorer::shading::{Convention, Model, clamp_color, evaluate};
 
 /// The GPU, or `None` (after saying why) when there is none and none is required.
 fn gpu<T>(make: impl FnOnce() -> Result<T, shading_explorer::render::gpu::GpuError>) -> Option<T> {
-    match make() {
-        Ok(gpu) => Some(gpu),
-        Err(e) if std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_some_and(|v| v == "1") => {
-            panic!("SHADING_EXPLORER_REQUIRE_GPU=1 but {e}")
-        }
-        Err(e) => {
-            eprintln!("skipping GPU test: {e}");
-            None
-        }
-    }
+    shading_explorer::render::gpu::or_skip(make())
 }
 
 /// Size and member offsets of a WGSL struct, from naga's reflection.

@@ -4,10 +4,6 @@
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-fn required() -> bool {
-    std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_some_and(|v| v == "1")
-}
-
 #[test]
 fn app_window_screenshot_shows_the_lit_objects() {
     let display = format!(":{}", 90 + std::process::id() % 9);
@@ -18,7 +14,9 @@ fn app_window_screenshot_shows_the_lit_objects() {
         .spawn();
     let mut xvfb = match xvfb {
         Ok(child) => child,
-        Err(e) if required() => panic!("SHADING_EXPLORER_REQUIRE_GPU=1 but Xvfb did not start: {e}"),
+        Err(e) if shading_explorer::render::gpu::gpu_required() => {
+            panic!("SHADING_EXPLORER_REQUIRE_GPU=1 but Xvfb did not start: {e}")
+        }
         Err(e) => return eprintln!("skipping GUI smoke test: no Xvfb ({e})"),
     };
     std::thread::sleep(Duration::from_millis(800));

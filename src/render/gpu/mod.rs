@@ -45,6 +45,27 @@ pub fn patch_control_points() -> Vec<[f32; 4]> {
         .collect()
 }
 
+/// Whether the test suites must have a GPU adapter (SHADING_EXPLORER_REQUIRE_GPU=1, set by
+/// `.ci/run`): then a missing one fails a test instead of skipping it. The one place the rule
+/// lives; every GPU test goes through [`or_skip`].
+#[must_use]
+pub fn gpu_required() -> bool {
+    std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_some_and(|v| v == "1")
+}
+
+/// For test suites: what `made` holds, or `None` after saying why the test skips; panics
+/// instead when [`gpu_required`].
+pub fn or_skip<T>(made: Result<T, GpuError>) -> Option<T> {
+    match made {
+        Ok(value) => Some(value),
+        Err(e) if gpu_required() => panic!("SHADING_EXPLORER_REQUIRE_GPU=1 but {e}"),
+        Err(e) => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    }
+}
+
 /// Why no GPU renderer could be made.
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
