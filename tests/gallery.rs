@@ -38,15 +38,41 @@ const NAMES: [&str; 9] = [
 ];
 
 #[test]
-fn every_case_has_a_one_line_explanation() {
-    for name in NAMES {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenes/gallery")
-            .join(format!("{name}.toml"));
-        let text = std::fs::read_to_string(path).expect("shipped");
-        let first = text.lines().next().unwrap_or_default();
-        assert!(first.starts_with("# why: ") && first.len() > 40, "{name}: {first}");
+fn every_case_of_the_apps_list_has_a_one_line_explanation_and_a_file() {
+    assert_eq!(
+        scene::GALLERY.len(),
+        NAMES.len(),
+        "every shipped case is in the app's list"
+    );
+    for (name, text) in scene::GALLERY {
+        let why = scene::explanation(text);
+        assert!(why.len() > 40, "{name}: {why}");
+        assert!(
+            NAMES.iter().any(|file| std::fs::read_to_string(
+                Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenes/gallery/{file}.toml"))
+            )
+            .is_ok_and(|t| t == text)),
+            "{name} is a shipped file"
+        );
     }
+}
+
+/// Whether pixel `i` of `frame` has a neighbour (3×3) that shows another object, the
+/// background, or a depth step of more than 0.01 (a teapot's handle over its body): where
+/// visibility, not shading, decides the colour.
+fn on_silhouette(frame: &Frame, i: usize) -> bool {
+    let (w, h) = (frame.width as i64, frame.height as i64);
+    let (x, y) = ((i as i64) % w, (i as i64) / w);
+    (-1..=1).any(|dy| {
+        (-1..=1).any(|dx| {
+            let (nx, ny) = (x + dx, y + dy);
+            if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                return true;
+            }
+            let j = (ny * w + nx) as usize;
+            frame.objects[j] != frame.objects[i] || (frame.depth[j] - frame.depth[i]).abs() > 0.01
+        })
+    })
 }
 
 #[test]
@@ -54,17 +80,22 @@ fn every_case_renders_the_same_on_gpu_and_cpu() {
     let Some(mut gpu) = shading_explorer::render::gpu::or_skip(Offscreen::new()) else {
         return;
     };
-    for name in NAMES {
-        let scene = gallery(name);
+    for (k, (name, _)) in scene::GALLERY.iter().enumerate() {
+        let scene = scene::gallery_scene(k).expect("shipped cases are valid");
         let frame = cpu(&scene);
         let image = gpu.render(&scene, SIZE.0, SIZE.1).expect("GPU render");
-        let mut within = 0;
+        // Every pixel within 1/255 but on a silhouette, where coverage may differ: a GPU that
+        // drew no highlight fails here.
         for (i, p) in frame.pixels.iter().enumerate() {
-            let g = image.as_raw()[4 * i..4 * i + 3].to_vec();
-            within += usize::from((0..3).all(|k| p[k].abs_diff(g[k]) <= 1));
+            let g = &image.as_raw()[4 * i..4 * i + 3];
+            let d = (0..3).map(|c| p[c].abs_diff(g[c])).max().unwrap_or(0);
+            assert!(
+                d <= 1 || on_silhouette(&frame, i),
+                "{name}: pixel ({}, {}) off by {d}/255 inside an object",
+                i as u32 % SIZE.0,
+                i as u32 / SIZE.0
+            );
         }
-        let share = within as f64 / frame.pixels.len() as f64;
-        assert!(share >= 0.99, "{name}: {:.2}% within 1/255", 100.0 * share);
     }
 }
 
