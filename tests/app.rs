@@ -188,6 +188,7 @@ fn clicking_the_view_inspects_the_surface_point() {
     for name in ["n = (", "v = (", "l = (", "r = (", "h = ("] {
         harness.get_by_label_contains(name);
     }
+    keep_screenshot(&harness.render().expect("the harness renders"), "app-inspector.png");
     // The overlay's arrows start where the point projects: back at the click.
     let app = harness.state();
     let viewport = app.viewport.as_ref().expect("viewport");
@@ -343,14 +344,8 @@ fn the_hedgehog_colours_quills_by_their_error_and_rings_the_poles() {
     harness.state_mut().hedgehog.shown = false;
     harness.run();
     let off = harness.render().expect("the harness renders");
-    if let Some(dir) = std::env::var_os("SHADING_EXPLORER_SCREENSHOTS") {
-        faces
-            .save(std::path::Path::new(&dir).join("hedgehog-face.png"))
-            .expect("saved");
-        before
-            .save(std::path::Path::new(&dir).join("hedgehog-gradient.png"))
-            .expect("saved");
-    }
+    keep_screenshot(&faces, "app-hedgehog-face.png");
+    keep_screenshot(&before, "app-hedgehog-gradient.png");
     let (red, green) = quill_pixels(&off, &before);
     assert!(
         red == 0 && green > 50,
@@ -504,6 +499,16 @@ fn the_difference_view_shows_where_phong_and_blinn_differ() {
     }
     // The background and the diffuse-only parts agree (black); the highlights differ.
     assert!(black > coloured && coloured > 500, "{black} black, {coloured} coloured");
+    // The same B in the wipe: the pictures themselves come back in place of the heat map.
+    harness.state_mut().ab.mode = AbMode::Wipe;
+    settle_ab(&mut harness);
+    let wipe = harness.render().expect("the harness renders");
+    keep_screenshot(&wipe, "app-wipe.png");
+    let lit = wipe
+        .enumerate_pixels()
+        .filter(|&(x, y, p)| inside(x, y) && p.0[0] > 100)
+        .count();
+    assert!(lit > 2000, "the wipe shows the lit objects: {lit} pixels");
 }
 
 #[test]
