@@ -840,6 +840,8 @@ fn a_modified_preset_says_so_and_a_field_resets_to_its_default() {
     );
     harness.state_mut().scene.objects[0].material.shininess = Some(3.0);
     harness.run();
+    harness.get_by_label("reset").scroll_to_me();
+    harness.run();
     harness.get_by_label("reset").click();
     harness.run();
     assert_eq!(

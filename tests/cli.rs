@@ -648,3 +648,36 @@ fn limits_refuse_oversized_input_with_the_numbers() {
     assert!(!png.exists(), "nothing written");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn without_an_adapter_render_falls_back_to_the_cpu_and_says_what_to_install() {
+    let dir = scratch("no-adapter");
+    let png = dir.join("out.png");
+    let run = |extra: &[&str]| {
+        binary()
+            .args(["render", "scenes/sphere.toml", "--size", "64x48", "-o"])
+            .arg(&png)
+            .args(extra)
+            .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+            .env("WGPU_BACKEND", "vulkan")
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("runs")
+    };
+    let out = run(&[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("(64x48, cpu)"),
+        "drawn on the CPU"
+    );
+    assert!(
+        stderr.contains("mesa-vulkan-drivers") && stderr.contains("rendering on the CPU"),
+        "{stderr}"
+    );
+    assert!(image::open(&png).is_ok());
+    let out = run(&["--backend", "gpu"]);
+    assert_eq!(out.status.code(), Some(1), "the GPU was asked for and there is none");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no GPU adapter found"));
+    std::fs::remove_dir_all(dir).ok();
+}

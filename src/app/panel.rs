@@ -27,9 +27,13 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     ui.separator();
     model_ui(&mut app.scene, ui);
     ui.separator();
-    lights_ui(app, ui);
-    ui.separator();
-    objects_ui(app, ui);
+    // Collapsible, each remembering whether it was open (egui keeps it with the window state).
+    egui::CollapsingHeader::new("Lights")
+        .default_open(true)
+        .show(ui, |ui| lights_ui(app, ui));
+    egui::CollapsingHeader::new("Objects")
+        .default_open(true)
+        .show(ui, |ui| objects_ui(app, ui));
 }
 
 fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
@@ -528,7 +532,9 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         }
     });
     vec3_ui(ui, "rotate °", &mut object.rotate_deg, 0.5);
-    material_ui(ui, &mut object.material);
+    egui::CollapsingHeader::new("Material")
+        .default_open(true)
+        .show(ui, |ui| material_ui(ui, &mut object.material));
 }
 
 /// How the panel names normal `method` on `shape`.
