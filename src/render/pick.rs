@@ -1,0 +1,47 @@
+//! Picking: the surface point under a pixel, as the renderers shade it.
+
+use glam::Vec3;
+
+use super::{ExactSurface, View, draw_objects};
+use crate::geometry::ray_triangle;
+use crate::scene::Scene;
+
+/// The nearest surface under pixel (x, y) of `view`: the object index, and the world point and
+/// normal per-fragment shading uses there (the meshes at their current level; for
+/// `normals = "exact"` the point on the surface itself, as the renderers find it).
+#[must_use]
+pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
+    let (origin, direction) = view.ray(x, y);
+    let mut best: Option<(f32, usize, Vec3, Vec3, Vec3)> = None;
+    for object in draw_objects(scene, view) {
+        let mesh = &object.mesh;
+        for t in mesh.indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+            let Some((distance, u, v)) = ray_triangle(
+                origin,
+                direction,
+                [mesh.positions[a], mesh.positions[b], mesh.positions[c]],
+            ) else {
+                continue;
+            };
+            if best.is_none_or(|(d, ..)| distance < d) {
+                let weights = [1.0 - u - v, u, v];
+                let blend = |values: &[Vec3]| {
+                    [a, b, c]
+                        .iter()
+                        .zip(weights)
+                        .map(|(&i, w)| w * values.get(i).copied().unwrap_or(Vec3::ZERO))
+                        .sum::<Vec3>()
+                };
+                let (normal, surface) = (blend(&mesh.normals), blend(&mesh.surface));
+                best = Some((distance, object.index, origin + distance * direction, normal, surface));
+            }
+        }
+    }
+    let (_, index, point, normal, surface) = best?;
+    let (position, normal) = match ExactSurface::of(scene, index) {
+        Some(exact) => exact.point(view, point, surface),
+        None => (point, normal),
+    };
+    Some((index, position, normal))
+}

@@ -1,0 +1,116 @@
+//! The camera of one image: matrices, rays and projected sizes.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use super::cull::shape_radius;
+use crate::scene::{Projection, Scene};
+
+/// The camera for one image: matrices, and the numbers the level of detail needs.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Eye position.
+    pub eye: Vec3,
+    /// Unit view direction.
+    pub forward: Vec3,
+    /// clip_from_world = projection · view (wgpu depth range [0, 1]).
+    pub clip_from_world: Mat4,
+    /// Its inverse.
+    pub world_from_clip: Mat4,
+    /// Orthographic or perspective.
+    pub projection: Projection,
+    /// Pixels per world unit at depth 1 (perspective) or at any depth (orthographic).
+    pub pixels_per_unit: f32,
+}
+
+impl View {
+    /// The view of `scene` at `width` × `height`, near and far planes fitted around its objects.
+    #[must_use]
+    pub fn new(scene: &Scene, width: u32, height: u32) -> View {
+        let camera = &scene.camera;
+        let forward = (camera.target - camera.eye).normalize();
+        let (mut near, mut far) = (f32::INFINITY, 0.0f32);
+        for object in &scene.objects {
+            let radius = shape_radius(object.shape) * object.transform().max_scale();
+            let depth = (object.translate - camera.eye).dot(forward);
+            near = near.min(depth - radius);
+            far = far.max(depth + radius);
+        }
+        if far <= 0.0 {
+            (near, far) = (0.1, 100.0);
+        }
+        far *= 1.01;
+        let aspect = width as f32 / height.max(1) as f32;
+        let view_from_world = Mat4::look_at_rh(camera.eye, camera.target, camera.up);
+        let (clip_from_view, pixels_per_unit) = match camera.projection {
+            Projection::Perspective => {
+                let near = near.max(far * 1e-4) * 0.99;
+                let fov = camera.fov_y_deg.to_radians();
+                (
+                    Mat4::perspective_rh(fov, aspect, near, far),
+                    0.5 * height as f32 / (0.5 * fov).tan(),
+                )
+            }
+            Projection::Orthographic => {
+                let (half_h, half_w) = (0.5 * camera.ortho_height, 0.5 * camera.ortho_height * aspect);
+                let near = near - 0.01 * (far - near).abs() - 1e-3;
+                (
+                    Mat4::orthographic_rh(-half_w, half_w, -half_h, half_h, near, far),
+                    height as f32 / camera.ortho_height,
+                )
+            }
+        };
+        let clip_from_world = clip_from_view * view_from_world;
+        View {
+            width,
+            height,
+            eye: camera.eye,
+            forward,
+            clip_from_world,
+            world_from_clip: clip_from_world.inverse(),
+            projection: camera.projection,
+            pixels_per_unit,
+        }
+    }
+
+    /// The ray through the point (x, y) in pixels (row 0 at the top): origin on the near plane, direction.
+    #[must_use]
+    pub fn ray(&self, x: f32, y: f32) -> (Vec3, Vec3) {
+        let ndc_x = 2.0 * x / self.width as f32 - 1.0;
+        let ndc_y = 1.0 - 2.0 * y / self.height as f32;
+        let near = self.world_from_clip.project_point3(Vec3::new(ndc_x, ndc_y, 0.0));
+        let far = self.world_from_clip.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
+        (near, (far - near).normalize())
+    }
+
+    /// The direction of the view ray through the world point `p`: from the eye (perspective)
+    /// or along the view (orthographic).
+    #[must_use]
+    pub fn ray_direction(&self, p: Vec3) -> Vec3 {
+        match self.projection {
+            Projection::Perspective => p - self.eye,
+            Projection::Orthographic => self.forward,
+        }
+    }
+
+    /// The clip-space position of a world point.
+    #[must_use]
+    pub fn clip(&self, p: Vec3) -> Vec4 {
+        self.clip_from_world * p.extend(1.0)
+    }
+
+    /// Radius in pixels of a sphere of `radius` around `centre`.
+    #[must_use]
+    pub fn projected_radius(&self, centre: Vec3, radius: f32) -> f32 {
+        match self.projection {
+            Projection::Orthographic => radius * self.pixels_per_unit,
+            Projection::Perspective => {
+                let depth = (centre - self.eye).dot(self.forward).max(radius).max(1e-3);
+                radius * self.pixels_per_unit / depth
+            }
+        }
+    }
+}
