@@ -57,24 +57,6 @@ fn every_case_of_the_apps_list_has_a_one_line_explanation_and_a_file() {
     }
 }
 
-/// Whether pixel `i` of `frame` has a neighbour (3×3) that shows another object, the
-/// background, or a depth step of more than 0.01 (a teapot's handle over its body): where
-/// visibility, not shading, decides the colour.
-fn on_silhouette(frame: &Frame, i: usize) -> bool {
-    let (w, h) = (frame.width as i64, frame.height as i64);
-    let (x, y) = ((i as i64) % w, (i as i64) / w);
-    (-1..=1).any(|dy| {
-        (-1..=1).any(|dx| {
-            let (nx, ny) = (x + dx, y + dy);
-            if nx < 0 || ny < 0 || nx >= w || ny >= h {
-                return true;
-            }
-            let j = (ny * w + nx) as usize;
-            frame.objects[j] != frame.objects[i] || (frame.depth[j] - frame.depth[i]).abs() > 0.01
-        })
-    })
-}
-
 #[test]
 fn every_case_renders_the_same_on_gpu_and_cpu() {
     let Some(mut gpu) = shading_explorer::render::gpu::or_skip(Offscreen::new()) else {
@@ -90,7 +72,13 @@ fn every_case_renders_the_same_on_gpu_and_cpu() {
             let g = &image.as_raw()[4 * i..4 * i + 3];
             let d = (0..3).map(|c| p[c].abs_diff(g[c])).max().unwrap_or(0);
             assert!(
-                d <= 1 || on_silhouette(&frame, i),
+                d <= 1
+                    || shading_explorer::analysis::error::on_silhouette(
+                        &frame,
+                        i as u32 % SIZE.0,
+                        i as u32 / SIZE.0,
+                        shading_explorer::analysis::error::DEPTH_STEP,
+                    ),
                 "{name}: pixel ({}, {}) off by {d}/255 inside an object",
                 i as u32 % SIZE.0,
                 i as u32 / SIZE.0

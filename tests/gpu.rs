@@ -341,26 +341,11 @@ fn exact_surface_shader_matches_geometry() {
     );
 }
 
-/// Largest depth step between neighbours on one smooth surface (normalized device depth).
-const DEPTH_STEP: f32 = 2e-3;
-
-/// Silhouette pixels: the 3×3 neighbourhood in the CPU frame holds more than one object id (or
-/// background), or a depth step larger than [`DEPTH_STEP`] (one part of an object in front of
-/// another, such as the teapot's handle over its body).
+/// Silhouette pixels, where coverage rather than shading decides the colour. The GPU and the
+/// CPU may cover a pixel differently wherever the depth steps by more than 2e-3 at these
+/// small test images, a tighter step than the error figures' `analysis::error::DEPTH_STEP`.
 fn silhouette(frame: &Frame, x: u32, y: u32) -> bool {
-    let at = (y * frame.width + x) as usize;
-    let (id, depth) = (frame.objects[at], frame.depth[at]);
-    (-1i32..=1).any(|dy| {
-        (-1i32..=1).any(|dx| {
-            let (nx, ny) = (x as i32 + dx, y as i32 + dy);
-            nx < 0
-                || ny < 0
-                || nx >= frame.width as i32
-                || ny >= frame.height as i32
-                || frame.objects[(ny as u32 * frame.width + nx as u32) as usize] != id
-                || (frame.depth[(ny as u32 * frame.width + nx as u32) as usize] - depth).abs() > DEPTH_STEP
-        })
-    })
+    shading_explorer::analysis::error::on_silhouette(frame, x, y, 2e-3)
 }
 
 fn one_object_scene(shape: Shape, model: Model, shading: ShadingFrequency) -> Scene {

@@ -21,21 +21,22 @@ pub struct ErrorStats {
     pub silhouette_pixels: usize,
 }
 
-/// Largest depth difference (normalized device depth) between neighbours on one surface.
-const DEPTH_STEP: f32 = 0.01;
+/// Largest depth difference (normalized device depth) between neighbours on one surface, at
+/// the sizes the error figures are measured at (a smaller step takes smooth grazing parts of
+/// the teapot for edges there).
+pub const DEPTH_STEP: f32 = 0.01;
 
-/// Whether pixel (x, y) is on a silhouette, where visibility rather than shading decides the
-/// colour: the truth's 3×3 neighbourhood holds more than one object id (background included)
-/// or a depth step (a part of the object in front of another, such as the handle over the
-/// body), or the render shows another object there.
-fn is_silhouette(truth: &Frame, test: &Frame, x: u32, y: u32) -> bool {
-    let (w, h) = (truth.width as i64, truth.height as i64);
+/// Whether pixel (x, y) of `frame` is on a silhouette, where visibility rather than shading
+/// decides the colour: its 3×3 neighbourhood holds more than one object id (background
+/// included) or a depth step of more than `depth_step` (a part of an object in front of
+/// another, such as the handle over the body; the error figures use [`DEPTH_STEP`]). The one
+/// rule the error figures and the GPU-against-CPU tests use.
+#[must_use]
+pub fn on_silhouette(frame: &Frame, x: u32, y: u32, depth_step: f32) -> bool {
+    let (w, h) = (i64::from(frame.width), i64::from(frame.height));
     let at = |x: i64, y: i64| (y * w + x) as usize;
     let here = at(x.into(), y.into());
-    let (id, depth) = (truth.objects[here], truth.depth[here]);
-    if test.objects[here] != id {
-        return true;
-    }
+    let (id, depth) = (frame.objects[here], frame.depth[here]);
     (-1..=1).any(|dy| {
         (-1..=1).any(|dx| {
             let (nx, ny) = (i64::from(x) + dx, i64::from(y) + dy);
@@ -43,10 +44,16 @@ fn is_silhouette(truth: &Frame, test: &Frame, x: u32, y: u32) -> bool {
                 || ny < 0
                 || nx >= w
                 || ny >= h
-                || truth.objects[at(nx, ny)] != id
-                || (truth.depth[at(nx, ny)] - depth).abs() > DEPTH_STEP
+                || frame.objects[at(nx, ny)] != id
+                || (frame.depth[at(nx, ny)] - depth).abs() > depth_step
         })
     })
+}
+
+/// [`on_silhouette`] in the truth, or where the render shows another object than the truth.
+fn is_silhouette(truth: &Frame, test: &Frame, x: u32, y: u32) -> bool {
+    let here = (y * truth.width + x) as usize;
+    test.objects[here] != truth.objects[here] || on_silhouette(truth, x, y, DEPTH_STEP)
 }
 
 fn brightness(p: [u8; 4]) -> f64 {
