@@ -7,9 +7,10 @@ use plotters::prelude::*;
 
 use super::{ErrorStats, font, ground_truth, measure};
 use crate::geometry::NormalMethod;
+use crate::render::Timing;
 use crate::render::cpu::{SphereMode, render};
-use crate::render::gpu::{Offscreen, Timing};
-use crate::render::{View, draw_objects, tessellation_level};
+use crate::render::gpu::Offscreen;
+use crate::render::{View, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape, Tessellation};
 use crate::shading::Model;
 
@@ -147,7 +148,7 @@ fn time_ms(setup: &mut Setup<'_>, scene: &Scene) -> (f64, usize) {
             let view = View::new(scene, w, h);
             (
                 Timing::from_samples(samples).median_ms,
-                draw_objects(scene, &view).iter().map(|o| o.mesh.triangle_count()).sum(),
+                crate::render::drawn_triangles(scene, &view),
             )
         }
     }

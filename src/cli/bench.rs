@@ -4,8 +4,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::{Backend, parse_size, scene_or_default};
+use crate::render::Timing;
 use crate::render::cpu::{SphereMode, render as cpu_render};
-use crate::render::gpu::{GpuContext, Offscreen, Timing};
+use crate::render::gpu::{GpuContext, Offscreen};
 
 /// Arguments of `bench`.
 #[derive(Debug, clap::Args)]
@@ -99,13 +100,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
                 samples.push(start.elapsed().as_secs_f64() * 1e3);
             }
             let view = crate::render::View::new(&scene, width, height);
-            (
-                crate::render::draw_objects(&scene, &view)
-                    .iter()
-                    .map(|o| o.mesh.triangle_count())
-                    .sum(),
-                "cpu".to_owned(),
-            )
+            (crate::render::drawn_triangles(&scene, &view), "cpu".to_owned())
         }
     };
     let t = Timing::from_samples(samples);

@@ -9,12 +9,14 @@ pub mod gpu;
 mod lod;
 mod pick;
 mod quantize;
+mod timing;
 mod view;
 
 pub use cull::{in_view, object_in_view};
 pub use lod::{MAX_FRAME_TRIANGLES, auto_bands, check_frame_budget, tessellation_level, triangle_estimate};
 pub use pick::pick;
 pub use quantize::to_rgba8;
+pub use timing::Timing;
 pub use view::View;
 
 use glam::{Mat3, Mat4, Vec2, Vec3};
@@ -52,6 +54,13 @@ pub struct DrawObject {
     pub mesh: Mesh,
     /// Resolved material.
     pub material: Material,
+}
+
+/// The triangles the CPU renderer draws for `scene` in `view` (the objects in view at their
+/// levels, degenerate ones dropped): what `bench` and `chart` report for it.
+#[must_use]
+pub fn drawn_triangles(scene: &Scene, view: &View) -> usize {
+    draw_objects(scene, view).iter().map(|o| o.mesh.triangle_count()).sum()
 }
 
 /// Every object of the scene that can show in `view`, as a world-space mesh at its level.

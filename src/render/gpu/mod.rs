@@ -8,7 +8,7 @@ pub mod compute;
 pub mod layout;
 mod offscreen;
 
-pub use offscreen::{Offscreen, Timing};
+pub use offscreen::Offscreen;
 
 use std::collections::HashMap;
 

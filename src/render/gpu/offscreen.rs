@@ -82,40 +82,6 @@ impl Target {
     }
 }
 
-/// Milliseconds per frame over a run of frames.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Timing {
-    /// Frames measured.
-    pub frames: usize,
-    /// Mean.
-    pub mean_ms: f64,
-    /// Median.
-    pub median_ms: f64,
-    /// 95th percentile.
-    pub p95_ms: f64,
-}
-
-impl Timing {
-    /// Statistics of `samples` (milliseconds).
-    #[must_use]
-    pub fn from_samples(mut samples: Vec<f64>) -> Self {
-        samples.sort_by(f64::total_cmp);
-        let n = samples.len().max(1);
-        let at = |q: f64| {
-            samples
-                .get(((n - 1) as f64 * q).round() as usize)
-                .copied()
-                .unwrap_or(0.0)
-        };
-        Self {
-            frames: samples.len(),
-            mean_ms: samples.iter().sum::<f64>() / n as f64,
-            median_ms: at(0.5),
-            p95_ms: at(0.95),
-        }
-    }
-}
-
 /// A headless GPU renderer with its own device.
 pub struct Offscreen {
     /// Device, queue and adapter.
