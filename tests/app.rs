@@ -141,6 +141,23 @@ fn compare_window_renders_a_grid() {
     harness.get_by_label("Render grid").click();
     harness.run();
     harness.get_by_role(Role::Image);
+    // A key that names no value: the error speaks of the field, and the old grid goes.
+    harness.state_mut().compare.varies = "objects[0]=1,2".to_owned();
+    harness.run();
+    harness.get_by_label("Render grid").click();
+    harness.run();
+    harness.get_by_label_contains("objects[0] is a whole table, not a value");
+    assert!(
+        harness.query_by_role(Role::Image).is_none(),
+        "no stale grid beside the error"
+    );
+    // The key picker adds a line with example values.
+    harness.state_mut().compare.varies.clear();
+    harness.get_by_role_and_label(Role::ComboBox, "add a key").click();
+    harness.run();
+    harness.get_by_label("objects[1].material.shininess").click_accesskit();
+    harness.run();
+    assert_eq!(harness.state().compare.varies, "objects[1].material.shininess=8,32,128");
 }
 
 #[test]

@@ -43,11 +43,18 @@ impl CompareWindow {
                 let label =
                     ui.label("One KEY=V1,V2,... per line (a path into the scene format); the first runs along columns");
                 ui.text_edit_multiline(&mut self.varies).labelled_by(label.id);
+                self.key_picker(ui, scene);
+                // Tiles as wide as the window allows, two to four columns of them.
+                let width = ((ui.available_width() - 16.0) / 3.0).clamp(120.0, 480.0) as u32;
                 ui.horizontal(|ui| {
                     if ui.button("Render grid").clicked() {
-                        self.message = match self.render(ctx, scene, gpu) {
+                        self.message = match self.render(ctx, scene, gpu, (width, width * 3 / 4)) {
                             Ok(()) => String::new(),
-                            Err(e) => e,
+                            Err(e) => {
+                                // A grid of other values must not stand beside this error.
+                                self.grid = None;
+                                e.strip_prefix("--vary ").map_or(e.clone(), str::to_owned)
+                            }
                         };
                     }
                     let label = ui.label("save to");
@@ -71,7 +78,46 @@ impl CompareWindow {
         self.open = open;
     }
 
-    fn render(&mut self, ctx: &egui::Context, scene: &Scene, gpu: Option<&mut Offscreen>) -> Result<(), String> {
+    /// A menu of the scene's keys worth varying; a choice adds its line, with example values.
+    fn key_picker(&mut self, ui: &mut egui::Ui, scene: &Scene) {
+        let mut keys: Vec<(String, &str)> = vec![
+            ("model".to_owned(), "phong,blinn"),
+            ("shading".to_owned(), "vertex,fragment"),
+            ("convention".to_owned(), "lecture,opengl"),
+            ("viewer".to_owned(), "local,infinite"),
+            ("terms.specular".to_owned(), "true,false"),
+            ("exposure".to_owned(), "1,4,16"),
+        ];
+        for k in 0..scene.objects.len().min(4) {
+            keys.push((format!("objects[{k}].material.shininess"), "8,32,128"));
+            keys.push((format!("objects[{k}].material.halfway_ratio"), "1,2,4"));
+            keys.push((format!("objects[{k}].tessellation"), "4,8,16"));
+            keys.push((format!("objects[{k}].normals"), "exact,gradient,face"));
+        }
+        for k in 0..scene.lights.len().min(2) {
+            keys.push((format!("lights[{k}].attenuation"), "[1,0,0],[1,0.3,0],[1,0,0.1]"));
+        }
+        egui::ComboBox::from_label("add a key")
+            .selected_text("choose…")
+            .show_ui(ui, |ui| {
+                for (key, values) in &keys {
+                    if ui.selectable_label(false, key.as_str()).clicked() {
+                        if !self.varies.is_empty() && !self.varies.ends_with('\n') {
+                            self.varies.push('\n');
+                        }
+                        self.varies.push_str(&format!("{key}={values}"));
+                    }
+                }
+            });
+    }
+
+    fn render(
+        &mut self,
+        ctx: &egui::Context,
+        scene: &Scene,
+        gpu: Option<&mut Offscreen>,
+        (w, h): (u32, u32),
+    ) -> Result<(), String> {
         let varies = self
             .varies
             .lines()
@@ -82,7 +128,7 @@ impl CompareWindow {
         let gpu = gpu.ok_or("no GPU renderer")?;
         let images = cells
             .iter()
-            .map(|(s, _)| gpu.render(s, 240, 180).map_err(|e| e.to_string()))
+            .map(|(s, _)| gpu.render(s, w, h).map_err(|e| e.to_string()))
             .collect::<Result<Vec<_>, _>>()?;
         let captions: Vec<String> = cells.into_iter().map(|(_, c)| c).collect();
         let grid = grid_image(&images, &captions, columns, &heading(scene, "current scene", &varies))?;
