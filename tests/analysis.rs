@@ -181,6 +181,7 @@ fn auto_level_meets_its_error_bound_on_shipped_scenes() {
 #[test]
 fn auto_level_sits_on_each_methods_measured_front() {
     let scene = shipped("sphere.toml");
+    let mut progress = Vec::new();
     let points = measure_scene(
         &scene,
         Setup {
@@ -188,8 +189,12 @@ fn auto_level_sits_on_each_methods_measured_front() {
             frames: 1,
             gpu: None,
         },
-        |_| {},
+        |share, so_far| progress.push((share, so_far.len())),
     );
+    // Progress came after each method, with the points measured so far.
+    assert_eq!(progress.len(), methods(&scene).len());
+    assert_eq!(progress.last(), Some(&(1.0, points.len())));
+    assert!(progress.windows(2).all(|w| w[0].0 < w[1].0 && w[0].1 < w[1].1));
     assert_eq!(points.iter().filter(|p| p.auto).count(), methods(&scene).len());
     for auto in points.iter().filter(|p| p.auto) {
         for p in points.iter().filter(|p| !p.auto && p.method == auto.method) {

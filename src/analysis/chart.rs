@@ -185,8 +185,9 @@ fn measure_one(
 }
 
 /// Measures every method of `scene`: the fixed levels from coarse to the finest that still
-/// changes the picture (or the first past [`MAX_SWEPT_TRIANGLES`]), and the auto choice. `progress` gets the share done, in [0, 1].
-pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnMut(f32)) -> Vec<Point> {
+/// changes the picture (or the first past [`MAX_SWEPT_TRIANGLES`]), and the auto choice. After
+/// each method `progress` gets the share done, in [0, 1], and the points measured so far.
+pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnMut(f32, &[Point])) -> Vec<Point> {
     let methods = methods(scene);
     let (w, h) = setup.size;
     let mut points = Vec::new();
@@ -209,7 +210,7 @@ pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnM
             previous = Some(pixels);
         }
         points.push(measure_one(&mut setup, scene, *method, None, truth).0);
-        progress((k + 1) as f32 / methods.len() as f32);
+        progress((k + 1) as f32 / methods.len() as f32, &points);
     }
     points
 }

@@ -146,8 +146,10 @@ impl CompareWindow {
 
 /// Messages from the measuring thread.
 enum Progress {
-    Share(f32),
-    Done(Vec<Point>, bool),
+    /// The share done and the points measured so far.
+    Share(f32, Vec<Point>),
+    /// Every point.
+    Done(Vec<Point>),
 }
 
 /// State of the "Speed vs accuracy" window.
@@ -177,13 +179,15 @@ impl SpeedWindow {
                 frames: 5,
                 gpu: gpu.as_mut(),
             };
-            let points = measure_scene(&scene, setup, |share| {
-                progress.send(Progress::Share(share)).ok();
+            let points = measure_scene(&scene, setup, |share, so_far| {
+                progress.send(Progress::Share(share, so_far.to_vec())).ok();
             });
-            sender.send(Progress::Done(points, spheres)).ok();
+            sender.send(Progress::Done(points)).ok();
         });
         self.running = Some(receiver);
         self.share = 0.0;
+        self.points.clear();
+        self.spheres = spheres;
     }
 
     /// The window; the measurement times on the viewport's device when there is one.
@@ -191,10 +195,13 @@ impl SpeedWindow {
         if let Some(receiver) = &self.running {
             for message in receiver.try_iter() {
                 match message {
-                    Progress::Share(s) => self.share = s,
-                    Progress::Done(points, spheres) => {
+                    // Points show as they are measured, method by method.
+                    Progress::Share(s, so_far) => {
+                        self.share = s;
+                        self.points = so_far;
+                    }
+                    Progress::Done(points) => {
                         self.points = points;
-                        self.spheres = spheres;
                         self.share = 1.0;
                     }
                 }

@@ -82,7 +82,7 @@ pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
                 frames: args.frames as usize,
                 gpu: gpu.as_mut(),
             };
-            let points = measure_scene(&scene, setup, |_| {});
+            let points = measure_scene(&scene, setup, |_, _| {});
             let spheres = scene.objects.iter().any(|o| o.shape == Shape::Sphere);
             let name = args
                 .scene
