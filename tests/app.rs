@@ -821,6 +821,20 @@ fn a_dropped_scene_loads_names_the_title_and_asks_before_discarding_edits() {
         shading_explorer::scene::Shape::Sphere
     );
     assert_eq!(harness.state().window_title(), "sphere.toml - shading-explorer");
+    // Both files are among the recent ones, newest first, and one click reopens the plane.
+    let recent = harness.state().recent.clone();
+    assert!(
+        recent.len() == 2 && recent[0].ends_with("sphere.toml") && recent[1].ends_with("plane.toml"),
+        "{recent:?}"
+    );
+    harness.get_by_role_and_label(Role::ComboBox, "recent").click();
+    harness.run();
+    harness.get_by_label(recent[1].as_str()).click_accesskit();
+    harness.run();
+    assert_eq!(
+        harness.state().scene.objects[0].shape,
+        shading_explorer::scene::Shape::Plane
+    );
 }
 
 #[test]

@@ -111,7 +111,14 @@ pub struct ExplorerApp {
     pub presentation: bool,
     /// Whether the shortcuts window is open (F1).
     pub help_open: bool,
+    /// Scene files last loaded or saved, newest first (kept in eframe's store).
+    pub recent: Vec<String>,
 }
+
+/// eframe's storage key for the recent files, one path a line.
+const RECENT_KEY: &str = "recent files";
+/// How many recent files the panel offers.
+const MAX_RECENT: usize = 8;
 
 /// Width of the inspector window, in points.
 const INSPECTOR_WIDTH: f32 = 540.0;
@@ -240,6 +247,11 @@ impl ExplorerApp {
             panel_shown: true,
             presentation: false,
             help_open: false,
+            recent: (!options.ephemeral)
+                .then(|| cc.storage.and_then(|s| s.get_string(RECENT_KEY)))
+                .flatten()
+                .map(|text| text.lines().map(str::to_owned).collect())
+                .unwrap_or_default(),
             saved,
             scene,
             selected_object: 0,
@@ -288,11 +300,19 @@ impl ExplorerApp {
                 self.file_path = path.display().to_string();
                 self.clean = editing::Edit(Arc::new(scene.clone()));
                 self.scene_file = Some(self.file_path.clone());
+                self.remember(self.file_path.clone());
                 self.set_scene(scene);
                 self.status = format!("loaded {}", self.file_path);
             }
             Err(e) => self.status = e.to_string(),
         }
+    }
+
+    /// Puts `path` first among the recent files.
+    fn remember(&mut self, path: String) {
+        self.recent.retain(|p| *p != path);
+        self.recent.insert(0, path);
+        self.recent.truncate(MAX_RECENT);
     }
 
     /// Whether the scene has edits not in the file it came from (the camera aside).
@@ -409,6 +429,7 @@ impl ExplorerApp {
             Ok(()) => {
                 self.clean = editing::Edit(Arc::new(self.scene.clone()));
                 self.scene_file = Some(self.file_path.clone());
+                self.remember(self.file_path.clone());
                 format!("saved {}", self.file_path)
             }
             Err(e) => format!("cannot save {}: {e}", self.file_path),
@@ -662,8 +683,11 @@ impl eframe::App for ExplorerApp {
         }
     }
 
-    fn save(&mut self, _storage: &mut dyn eframe::Storage) {
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
         self.save_session();
+        if !self.options.ephemeral {
+            storage.set_string(RECENT_KEY, self.recent.join("\n"));
+        }
     }
 }
 

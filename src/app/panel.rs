@@ -39,7 +39,25 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
 fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         let label = ui.label("Scene file");
-        ui.text_edit_singleline(&mut app.file_path).labelled_by(label.id);
+        // A fixed width: a field that fills the row would push the panel wider every frame.
+        ui.add(egui::TextEdit::singleline(&mut app.file_path).desired_width(150.0))
+            .labelled_by(label.id);
+        let mut chosen = None;
+        ui.add_enabled_ui(!app.recent.is_empty(), |ui| {
+            egui::ComboBox::from_label("recent")
+                .selected_text("open…")
+                .show_ui(ui, |ui| {
+                    for path in &app.recent {
+                        if ui.selectable_label(false, path.as_str()).clicked() {
+                            chosen = Some(path.clone());
+                        }
+                    }
+                });
+        });
+        if let Some(path) = chosen {
+            app.file_path = path;
+            app.load_file();
+        }
     });
     ui.horizontal(|ui| {
         if ui
