@@ -881,3 +881,19 @@ fn a_modified_preset_says_so_and_a_field_resets_to_its_default() {
         "every field back to the preset's"
     );
 }
+
+#[test]
+fn controls_explain_themselves_with_the_lectures_formulas() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    for (control, formula) in [
+        ("Phong (v·r)^α", "r = 2(l·n)n − l"),
+        ("Blinn (n·h)^β", "h = (l + v)/|l + v|"),
+        ("lecture", "I = k_a I_a + f(d)"),
+        ("per vertex (Gouraud)", "interpolated across each triangle"),
+    ] {
+        harness.get_by_label(control).hover();
+        harness.run();
+        harness.get_by_label_contains(formula);
+    }
+}

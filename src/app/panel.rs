@@ -193,9 +193,10 @@ fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str,
     channels_ui(ui, label, value, scene::MAX_INTENSITY, tooltip, default);
 }
 
-fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64) {
+fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64, tooltip: &str) {
     ui.horizontal(|ui| {
         let name = ui.label(label);
+        name.clone().on_hover_text(tooltip);
         for c in [&mut value.x, &mut value.y, &mut value.z] {
             ui.add(egui::DragValue::new(c).speed(speed).max_decimals(3))
                 .labelled_by(name.id);
@@ -206,25 +207,33 @@ fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64) {
 fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         ui.label("Model");
-        ui.radio_value(&mut scene.model, Model::Phong, "Phong (v·r)^α");
-        ui.radio_value(&mut scene.model, Model::Blinn, "Blinn (n·h)^β");
+        ui.radio_value(&mut scene.model, Model::Phong, "Phong (v·r)^α")
+            .on_hover_text("S = max(v·r, 0)^α, with the mirror direction r = 2(l·n)n − l");
+        ui.radio_value(&mut scene.model, Model::Blinn, "Blinn (n·h)^β")
+            .on_hover_text("modified Phong: S = max(n·h, 0)^β, with the halfway vector h = (l + v)/|l + v|");
     });
     ui.horizontal(|ui| {
         ui.label("Shading");
-        ui.radio_value(&mut scene.shading, ShadingFrequency::Vertex, "per vertex (Gouraud)");
-        ui.radio_value(&mut scene.shading, ShadingFrequency::Fragment, "per fragment");
+        ui.radio_value(&mut scene.shading, ShadingFrequency::Vertex, "per vertex (Gouraud)")
+            .on_hover_text("I is computed at the vertices and interpolated across each triangle");
+        ui.radio_value(&mut scene.shading, ShadingFrequency::Fragment, "per fragment")
+            .on_hover_text("I is computed at every pixel, from the normal the method gives there");
         ui.radio_value(&mut scene.shading, ShadingFrequency::Normals, "normals")
             .on_hover_text("each fragment's normal n as the colour (n + 1)/2: x red, y green, z blue");
     });
     ui.horizontal(|ui| {
         ui.label("Convention");
-        ui.radio_value(&mut scene.convention, Convention::Lecture, "lecture");
-        ui.radio_value(&mut scene.convention, Convention::OpenGl, "OpenGL (f(d) on k_a I_a)");
+        ui.radio_value(&mut scene.convention, Convention::Lecture, "lecture")
+            .on_hover_text("I = k_a I_a + f(d) (k_d I_d max(l·n, 0) + k_s I_s S)");
+        ui.radio_value(&mut scene.convention, Convention::OpenGl, "OpenGL (f(d) on k_a I_a)")
+            .on_hover_text("I = f(d) (k_a I_a + k_d I_d max(l·n, 0) + k_s I_s S), as fixed-function OpenGL");
     });
     ui.horizontal(|ui| {
         ui.label("Viewer");
-        ui.radio_value(&mut scene.viewer, ViewerMode::Local, "local");
-        ui.radio_value(&mut scene.viewer, ViewerMode::Infinite, "infinite");
+        ui.radio_value(&mut scene.viewer, ViewerMode::Local, "local")
+            .on_hover_text("v points from each surface point to the eye");
+        ui.radio_value(&mut scene.viewer, ViewerMode::Infinite, "infinite")
+            .on_hover_text("v is the one direction toward the eye at every point (GL_LIGHT_MODEL_LOCAL_VIEWER off)");
     });
     intensity_ui(
         ui,
@@ -349,10 +358,22 @@ fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         _ => {}
     }
     if let Some(p) = light.position.as_mut() {
-        vec3_ui(ui, "position", p, 0.05);
+        vec3_ui(
+            ui,
+            "position",
+            p,
+            0.05,
+            "the point light's position; l = (position − p)/|position − p|, d = |position − p|",
+        );
     }
     if let Some(d) = light.direction.as_mut() {
-        vec3_ui(ui, "direction (toward the light)", d, 0.02);
+        vec3_ui(
+            ui,
+            "direction (toward the light)",
+            d,
+            0.02,
+            "a light at infinity: l is this direction, normalized, at every point, and f(d) = 1",
+        );
     }
     intensity_ui(
         ui,
@@ -536,7 +557,13 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         ui.add_enabled(app.hedgehog.shown, egui::Checkbox::new(&mut app.hedgehog.raw, "raw formula"))
             .on_hover_text("At degenerate points also draw what the raw n = dp/du × dp/dv gives (zero or rounding noise) beside the handled limit normal");
     });
-    vec3_ui(ui, "translate", &mut object.translate, 0.02);
+    vec3_ui(
+        ui,
+        "translate",
+        &mut object.translate,
+        0.02,
+        "T of the object's T·R·S; normals are carried by the inverse transpose of R·S",
+    );
     ui.horizontal(|ui| {
         let name = ui.label("scale");
         for c in [&mut object.scale.x, &mut object.scale.y, &mut object.scale.z] {
@@ -549,7 +576,13 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
             .labelled_by(name.id);
         }
     });
-    vec3_ui(ui, "rotate °", &mut object.rotate_deg, 0.5);
+    vec3_ui(
+        ui,
+        "rotate °",
+        &mut object.rotate_deg,
+        0.5,
+        "R of T·R·S: rotations about x, then y, then z, in degrees",
+    );
     egui::CollapsingHeader::new("Material")
         .default_open(true)
         .show(ui, |ui| material_ui(ui, &mut object.material));
@@ -621,7 +654,10 @@ fn object_name(object: &ObjectSpec, index: usize) -> String {
 fn tessellation_ui(ui: &mut egui::Ui, object: &mut ObjectSpec) {
     ui.horizontal(|ui| {
         let mut auto = object.tessellation == Tessellation::Auto;
-        let checkbox = ui.checkbox(&mut auto, "auto tessellation").id;
+        let checkbox = ui
+            .checkbox(&mut auto, "auto tessellation")
+            .on_hover_text("the coarsest level whose outline stays within half a pixel (and, for interpolated normals, whose shading error stays under 0.7 of a step); off: the level beside it")
+            .id;
         let mut level = match object.tessellation {
             Tessellation::Level(l) => l,
             Tessellation::Auto => 16,
@@ -709,7 +745,8 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
             .logarithmic(true)
             .smallest_positive(0.1)
             .text("α"),
-    );
+    )
+    .on_hover_text("α: Phong's shininess in max(v·r, 0)^α (0^0 = 1)");
     let mut linked = spec.halfway_exponent.is_none();
     let mut ratio = spec.halfway_ratio.unwrap_or(scene::DEFAULT_HALFWAY_RATIO);
     let ratio_before = ratio;
@@ -719,7 +756,8 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
             .logarithmic(true)
             .smallest_positive(0.1)
             .text("β"),
-    );
+    )
+    .on_hover_text("β: Blinn's exponent in max(n·h, 0)^β; clear \"match α\" to set it yourself");
     ui.horizontal(|ui| {
         ui.checkbox(&mut linked, "match α: β =")
             .on_hover_text("β follows α at this ratio (4: the halfway angle is half the angle between r and v)");
