@@ -8,7 +8,7 @@ use crate::geometry::{
     patch_point, plane_normal, sphere_derivatives, teapot_patches,
 };
 use crate::render::vertex_mesh;
-use crate::scene::{Scene, Shape};
+use crate::scene::{ObjectSpec, Shape};
 
 /// One vertex normal of an object, in world space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,14 +24,13 @@ pub struct Quill {
     pub raw: Option<Vec3>,
 }
 
-/// The vertex normals of object `index` of `scene` at tessellation `level` by its normal method
+/// The vertex normals of `object` at tessellation `level` by its normal method
 /// (exact means the gradient or the partials at the vertices; face normals stand one per face,
 /// at its centroid), against the exact normal at each foot: the gradient p for the sphere, the
 /// patch partials (limit normal at collapsed edges) for the teapot, the cross product for the
 /// plane.
 #[must_use]
-pub fn hedgehog(scene: &Scene, index: usize, level: u32) -> Vec<Quill> {
-    let object = &scene.objects[index];
+pub fn hedgehog(object: &ObjectSpec, level: u32) -> Vec<Quill> {
     let (world_from_object, normal_matrix) = (object.transform().world_from_object(), object.normal_matrix());
     let to_world = |n: Vec3| (normal_matrix * n).normalize_or_zero();
     let quill = |p: Vec3, n: Vec3, exact: Vec3, derivatives: Option<SurfaceDerivatives>| {
@@ -105,17 +104,14 @@ fn partials(shape: Shape, p: Vec3, surface: Option<Vec3>) -> Option<SurfaceDeriv
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{ObjectSpec, Tessellation};
+    use crate::scene::Tessellation;
 
-    fn one(shape: Shape, normals: NormalMethod) -> Scene {
-        Scene {
-            objects: vec![ObjectSpec {
-                shape,
-                normals,
-                tessellation: Tessellation::Auto,
-                ..ObjectSpec::default()
-            }],
-            ..Scene::default()
+    fn one(shape: Shape, normals: NormalMethod) -> ObjectSpec {
+        ObjectSpec {
+            shape,
+            normals,
+            tessellation: Tessellation::Auto,
+            ..ObjectSpec::default()
         }
     }
 
@@ -126,7 +122,7 @@ mod tests {
     #[test]
     fn sphere_quills_measure_each_method_and_flag_the_poles() {
         let bands = 8;
-        let exact = hedgehog(&one(Shape::Sphere, NormalMethod::Exact), 0, bands);
+        let exact = hedgehog(&one(Shape::Sphere, NormalMethod::Exact), bands);
         assert!(worst(&exact) < 0.01, "gradient normals are exact: {}", worst(&exact));
         let poles: Vec<&Quill> = exact.iter().filter(|q| q.raw.is_some()).collect();
         assert_eq!(
@@ -141,7 +137,7 @@ mod tests {
         );
         // Face normals lean by up to 0.71·π/bands at the facet corners (geometry::sphere), less
         // at the centroids where their quills stand, and least on a fine grid.
-        let face = |bands| worst(&hedgehog(&one(Shape::Sphere, NormalMethod::Face), 0, bands));
+        let face = |bands| worst(&hedgehog(&one(Shape::Sphere, NormalMethod::Face), bands));
         let bound = (0.71 * std::f32::consts::PI / bands as f32).to_degrees();
         assert!(
             face(bands) > 0.1 * bound && face(bands) < bound,
@@ -153,7 +149,7 @@ mod tests {
 
     #[test]
     fn teapot_quills_flag_the_collapsed_edges_and_face_normals_lean() {
-        let exact = hedgehog(&one(Shape::Teapot, NormalMethod::Exact), 0, 6);
+        let exact = hedgehog(&one(Shape::Teapot, NormalMethod::Exact), 6);
         assert!(worst(&exact) < 0.01, "{}", worst(&exact));
         let flagged: Vec<&Quill> = exact.iter().filter(|q| q.raw.is_some()).collect();
         assert!(!flagged.is_empty(), "the lid top and the bottom centre collapse");
@@ -170,13 +166,13 @@ mod tests {
             flagged.iter().all(|q| q.normal.y.abs() > 0.999),
             "the limit normal is vertical there"
         );
-        let face = hedgehog(&one(Shape::Teapot, NormalMethod::Face), 0, 6);
+        let face = hedgehog(&one(Shape::Teapot, NormalMethod::Face), 6);
         assert!(worst(&face) > 5.0, "{}", worst(&face));
     }
 
     #[test]
     fn plane_quills_are_its_normal_with_no_error() {
-        let quills = hedgehog(&one(Shape::Plane, NormalMethod::Exact), 0, 3);
+        let quills = hedgehog(&one(Shape::Plane, NormalMethod::Exact), 3);
         assert_eq!(quills.len(), 16);
         assert!(
             quills

@@ -273,11 +273,14 @@ impl AbView {
             return;
         };
         let Ok(image) = drawn.image else { return };
+        let image = Arc::new(image);
         match &mut self.texture {
-            Some(texture) => texture.set(image.clone(), egui::TextureOptions::LINEAR),
-            None => self.texture = Some(ctx.load_texture("A/B view B", image.clone(), egui::TextureOptions::LINEAR)),
+            Some(texture) => texture.set(Arc::clone(&image), egui::TextureOptions::LINEAR),
+            None => {
+                self.texture = Some(ctx.load_texture("A/B view B", Arc::clone(&image), egui::TextureOptions::LINEAR));
+            }
         }
-        self.shown = Some((drawn.request.scene, Arc::new(image)));
+        self.shown = Some((drawn.request.scene, image));
     }
 
     /// B right of the wipe, the line and its handle (dragging it moves the wipe), and labels.

@@ -16,32 +16,37 @@ pub struct Edit(pub Arc<Scene>);
 
 impl PartialEq for Edit {
     fn eq(&self, other: &Self) -> bool {
-        // Spelled out so that a new scene field must be placed here (or the build fails).
-        let Scene {
-            model,
-            shading,
-            convention,
-            viewer,
-            background,
-            global_ambient,
-            camera: _,
-            lights,
-            objects,
-            terms,
-            exposure,
-        } = &*self.0;
-        let o = &*other.0;
-        *model == o.model
-            && *shading == o.shading
-            && *convention == o.convention
-            && *viewer == o.viewer
-            && *background == o.background
-            && *global_ambient == o.global_ambient
-            && *lights == o.lights
-            && *objects == o.objects
-            && *terms == o.terms
-            && *exposure == o.exposure
+        same_edit(&self.0, &other.0)
     }
+}
+
+/// Whether `a` and `b` differ only in their camera (orbit and zoom are not edits).
+#[must_use]
+pub fn same_edit(a: &Scene, b: &Scene) -> bool {
+    // Spelled out so that a new scene field must be placed here (or the build fails).
+    let Scene {
+        model,
+        shading,
+        convention,
+        viewer,
+        background,
+        global_ambient,
+        camera: _,
+        lights,
+        objects,
+        terms,
+        exposure,
+    } = a;
+    *model == b.model
+        && *shading == b.shading
+        && *convention == b.convention
+        && *viewer == b.viewer
+        && *background == b.background
+        && *global_ambient == b.global_ambient
+        && *lights == b.lights
+        && *objects == b.objects
+        && *terms == b.terms
+        && *exposure == b.exposure
 }
 
 /// Seconds a scene must stay unchanged before it becomes an undo step (so one drag is one).
@@ -128,52 +133,46 @@ pub enum Action {
     Help,
 }
 
-/// Every shortcut: its keys as the help window writes them, the action, and when a text
-/// field has the keyboard, whether it still applies (plain letters then type into the field).
-pub const SHORTCUTS: [(&str, Action, bool); 12] = [
-    ("Ctrl+Z", Action::Undo, true),
-    ("Ctrl+Shift+Z", Action::Redo, true),
-    ("Ctrl+Y", Action::Redo, true),
-    ("Ctrl+O", Action::Open, true),
-    ("Ctrl+S", Action::Save, true),
-    ("Home", Action::ResetView, false),
-    ("M", Action::SwitchModel, false),
-    ("V", Action::SwitchShading, false),
-    ("F12", Action::Screenshot, true),
-    ("P", Action::TogglePanel, false),
-    ("F11", Action::Presentation, true),
-    ("F1", Action::Help, true),
-];
-
-/// The egui shortcut of a `SHORTCUTS` entry.
-fn keys(text: &str) -> KeyboardShortcut {
-    let (modifiers, key) = match text {
-        "Ctrl+Z" => (Modifiers::COMMAND, Key::Z),
-        "Ctrl+Shift+Z" => (Modifiers::COMMAND | Modifiers::SHIFT, Key::Z),
-        "Ctrl+Y" => (Modifiers::COMMAND, Key::Y),
-        "Ctrl+O" => (Modifiers::COMMAND, Key::O),
-        "Ctrl+S" => (Modifiers::COMMAND, Key::S),
-        "Home" => (Modifiers::NONE, Key::Home),
-        "M" => (Modifiers::NONE, Key::M),
-        "V" => (Modifiers::NONE, Key::V),
-        "F12" => (Modifiers::NONE, Key::F12),
-        "P" => (Modifiers::NONE, Key::P),
-        "F11" => (Modifiers::NONE, Key::F11),
-        _ => (Modifiers::NONE, Key::F1),
-    };
-    KeyboardShortcut::new(modifiers, key)
+/// A shortcut with no modifier.
+const fn plain(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(Modifiers::NONE, key)
 }
 
+/// A shortcut with Ctrl (Cmd on a Mac).
+const fn command(key: Key) -> KeyboardShortcut {
+    KeyboardShortcut::new(Modifiers::COMMAND, key)
+}
+
+/// Every shortcut, the action, and whether it still applies while a text field has the
+/// keyboard (plain letters then type into the field). Ctrl+Shift+Z comes before Ctrl+Z, which
+/// would otherwise consume it.
+pub const SHORTCUTS: [(KeyboardShortcut, Action, bool); 12] = [
+    (
+        KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z),
+        Action::Redo,
+        true,
+    ),
+    (command(Key::Z), Action::Undo, true),
+    (command(Key::Y), Action::Redo, true),
+    (command(Key::O), Action::Open, true),
+    (command(Key::S), Action::Save, true),
+    (plain(Key::Home), Action::ResetView, false),
+    (plain(Key::M), Action::SwitchModel, false),
+    (plain(Key::V), Action::SwitchShading, false),
+    (plain(Key::F12), Action::Screenshot, true),
+    (plain(Key::P), Action::TogglePanel, false),
+    (plain(Key::F11), Action::Presentation, true),
+    (plain(Key::F1), Action::Help, true),
+];
+
 /// The actions whose shortcuts were pressed this frame (each consumed, so a text field does
-/// not also get it). Ctrl+Shift+Z is tested before Ctrl+Z, which it contains.
+/// not also get it); no allocation unless one was.
 pub fn pressed(ctx: &egui::Context) -> Vec<Action> {
     let typing = ctx.egui_wants_keyboard_input();
-    let mut order: Vec<&(&str, Action, bool)> = SHORTCUTS.iter().collect();
-    order.sort_by_key(|(text, ..)| std::cmp::Reverse(text.len()));
-    order
-        .into_iter()
+    SHORTCUTS
+        .iter()
         .filter(|(_, _, while_typing)| *while_typing || !typing)
-        .filter(|(text, ..)| ctx.input_mut(|i| i.consume_shortcut(&keys(text))))
+        .filter(|(keys, ..)| ctx.input_mut(|i| i.consume_shortcut(keys)))
         .map(|&(_, action, _)| action)
         .collect()
 }
@@ -196,7 +195,10 @@ pub fn help_lines() -> Vec<String> {
     };
     let mut lines: Vec<String> = SHORTCUTS
         .iter()
-        .map(|&(keys, action, _)| format!("{keys:<14} {}", what(action)))
+        .map(|(keys, action, _)| {
+            let keys = keys.format(&egui::ModifierNames::NAMES, false);
+            format!("{keys:<14} {}", what(*action))
+        })
         .collect();
     lines.push("Ctrl+Plus / Ctrl+Minus / Ctrl+0   zoom the whole UI in, out, back".to_owned());
     lines.push("drag the view: orbit; scroll: zoom; click: inspect; drop a .toml: open it".to_owned());

@@ -7,7 +7,7 @@ use glam::Vec3;
 use super::viewport::Viewport;
 use crate::analysis::hedgehog::{Quill, hedgehog};
 use crate::render::tessellation_level;
-use crate::scene::Scene;
+use crate::scene::{ObjectSpec, Scene};
 
 /// At most this many quills are drawn (every n-th vertex beyond it; degenerate points always).
 const MAX_QUILLS: usize = 1500;
@@ -15,14 +15,15 @@ const MAX_QUILLS: usize = 1500;
 /// Angle to the exact normal, in degrees, at which a quill's colour reaches full red.
 const FULL_SCALE_DEG: f32 = 10.0;
 
-/// The overlay's switches and the quills last computed (for which scene, object and level).
+/// The overlay's switches and the quills last computed (for which object and level: orbiting
+/// or editing a material leaves them be).
 #[derive(Default)]
 pub struct HedgehogView {
     /// Whether the quills are drawn.
     pub shown: bool,
     /// Whether degenerate points also show the raw formula's direction.
     pub raw: bool,
-    cache: Option<(Scene, usize, u32, Vec<Quill>)>,
+    cache: Option<(ObjectSpec, u32, Vec<Quill>)>,
 }
 
 /// Colour of a quill `error_deg` off the exact normal: green at 0, yellow at half the full
@@ -42,17 +43,14 @@ pub fn error_color(error_deg: f32) -> egui::Color32 {
 const RAW_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 80, 255);
 
 impl HedgehogView {
-    /// The quills of object `index` of `scene` at the level the renderer draws it at in the
-    /// viewport (recomputed only when one of those changes).
-    fn quills(&mut self, scene: &Scene, index: usize, level: u32) -> &[Quill] {
-        let fresh = self
-            .cache
-            .as_ref()
-            .is_some_and(|(s, i, l, _)| *i == index && *l == level && s == scene);
+    /// The quills of `object` at `level`, the level the renderer draws it at in the viewport
+    /// (recomputed only when either changes).
+    fn quills(&mut self, object: &ObjectSpec, level: u32) -> &[Quill] {
+        let fresh = self.cache.as_ref().is_some_and(|(o, l, _)| *l == level && o == object);
         if !fresh {
-            self.cache = Some((scene.clone(), index, level, hedgehog(scene, index, level)));
+            self.cache = Some((object.clone(), level, hedgehog(object, level)));
         }
-        self.cache.as_ref().map_or(&[], |c| &c.3)
+        self.cache.as_ref().map_or(&[], |c| &c.2)
     }
 
     /// Draws the quills of the selected object that face the eye, and the colour legend.
@@ -66,7 +64,7 @@ impl HedgehogView {
         let view = *view;
         let length = 0.12 * scene.objects[index].transform().max_scale();
         let raw = self.raw;
-        let quills = self.quills(scene, index, tessellation_level(scene, index, &view));
+        let quills = self.quills(&scene.objects[index], tessellation_level(scene, index, &view));
         let painter = ctx.layer_painter(egui::LayerId::background()).with_clip_rect(rect);
         let stride = quills.len().div_ceil(MAX_QUILLS).max(1);
         let facing = |q: &Quill| view.ray_direction(q.position).dot(q.normal) < 0.0;

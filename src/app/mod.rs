@@ -318,7 +318,7 @@ impl ExplorerApp {
     /// Whether the scene has edits not in the file it came from (the camera aside).
     #[must_use]
     pub fn unsaved(&self) -> bool {
-        self.clean != editing::Edit(Arc::new(self.scene.clone()))
+        !editing::same_edit(&self.clean.0, &self.scene)
     }
 
     /// Carries out a shortcut's action.

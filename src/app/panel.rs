@@ -240,14 +240,14 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
         "A (global ambient)",
         &mut scene.global_ambient,
         "A: the global ambient light, added as k_a A to every object",
-        Scene::default().global_ambient,
+        scene::DEFAULT_GLOBAL_AMBIENT,
     );
     rgb_ui(
         ui,
         "background",
         &mut scene.background,
         "the colour where no object is",
-        Scene::default().background,
+        scene::DEFAULT_BACKGROUND,
     );
     terms_ui(ui, &mut scene.terms);
     ui.horizontal(|ui| {

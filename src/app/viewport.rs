@@ -478,8 +478,10 @@ impl Viewport {
             }
         };
         self.error = None;
+        // One picture in memory: the texture and the A/B view share it, uncopied.
+        let image = Arc::new(image);
         if quality == Quality::Full {
-            self.last_full = Some((Arc::clone(&drawn.request.scene), Arc::new(image.clone())));
+            self.last_full = Some((Arc::clone(&drawn.request.scene), Arc::clone(&image)));
         }
         match &mut self.texture {
             Some(texture) => texture.set(image, egui::TextureOptions::LINEAR),

@@ -103,6 +103,26 @@ impl Mesh {
         kept
     }
 
+    /// Appends the two triangles of every quad of a grid of `rows` × `columns` quads whose
+    /// (rows + 1) × (columns + 1) vertices start at `first`, row by row: (a, b, c) and (a, c, d)
+    /// with b below a and d beside it, or the reverse winding; degenerate ones are dropped.
+    pub fn push_grid(&mut self, first: u32, rows: u32, columns: u32, reversed: bool) {
+        let row = columns + 1;
+        for i in 0..rows {
+            for j in 0..columns {
+                let a = first + i * row + j;
+                let (b, c, d) = (a + row, a + row + 1, a + 1);
+                if reversed {
+                    self.push_triangle(a, c, b);
+                    self.push_triangle(a, d, c);
+                } else {
+                    self.push_triangle(a, b, c);
+                    self.push_triangle(a, c, d);
+                }
+            }
+        }
+    }
+
     /// The same surface with unshared vertices, each carrying its face's plane normal (flat shading).
     #[must_use]
     pub fn with_face_normals(&self) -> Mesh {

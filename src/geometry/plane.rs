@@ -22,7 +22,6 @@ pub fn plane_normal() -> Vec3 {
 #[must_use]
 pub fn plane(cells: u32) -> Mesh {
     let cells = cells.max(1);
-    let row = cells + 1;
     let normal = plane_normal();
     let mut mesh = Mesh::default();
     for i in 0..=cells {
@@ -33,13 +32,6 @@ pub fn plane(cells: u32) -> Mesh {
             mesh.normals.push(normal);
         }
     }
-    for i in 0..cells {
-        for j in 0..cells {
-            let a = i * row + j;
-            let (b, c, d) = (a + row, a + row + 1, a + 1);
-            mesh.push_triangle(a, b, c);
-            mesh.push_triangle(a, c, d);
-        }
-    }
+    mesh.push_grid(0, cells, cells, false);
     mesh
 }

@@ -52,15 +52,7 @@ pub fn sphere(bands: u32, normals: NormalMethod) -> Mesh {
             mesh.normals.push(n);
         }
     }
-    let row = segments + 1;
-    for i in 0..bands {
-        for j in 0..segments {
-            let a = i * row + j;
-            let (b, c, d) = (a + row, a + row + 1, a + 1);
-            mesh.push_triangle(a, b, c);
-            mesh.push_triangle(a, c, d);
-        }
-    }
+    mesh.push_grid(0, bands, segments, false);
     match normals {
         NormalMethod::Averaged => mesh.average_face_normals(),
         NormalMethod::Face => mesh = mesh.with_face_normals(),

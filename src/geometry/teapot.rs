@@ -49,7 +49,6 @@ fn fitted_patches() -> Vec<BicubicPatch> {
 #[must_use]
 pub fn teapot(level: u32) -> Mesh {
     let level = level.max(1);
-    let row = level + 1;
     let mut mesh = Mesh::default();
     for (index, patch) in teapot_patches().iter().enumerate() {
         let first = mesh.positions.len() as u32;
@@ -63,19 +62,7 @@ pub fn teapot(level: u32) -> Mesh {
                 mesh.surface.push(Vec3::new(u, v, index as f32));
             }
         }
-        for i in 0..level {
-            for j in 0..level {
-                let a = first + i * row + j;
-                let (b, c, d) = (a + row, a + row + 1, a + 1);
-                if TEAPOT_OUTWARD > 0.0 {
-                    mesh.push_triangle(a, c, b);
-                    mesh.push_triangle(a, d, c);
-                } else {
-                    mesh.push_triangle(a, b, c);
-                    mesh.push_triangle(a, c, d);
-                }
-            }
-        }
+        mesh.push_grid(first, level, level, TEAPOT_OUTWARD > 0.0);
     }
     mesh
 }

@@ -93,12 +93,11 @@ pub struct ExactSurface {
 
 impl ExactSurface {
     /// The exact surface of object `index`, or `None` unless it is shaded per fragment with
-    /// exact normals (and for a plane, whose mesh is its surface).
+    /// exact normals (a plane's is its mesh: the chord point and the cross-product normal).
     #[must_use]
     pub fn of(scene: &Scene, index: usize) -> Option<Self> {
         let object = &scene.objects[index];
-        let curved = object.shape != Shape::Plane;
-        (curved && object.normals == NormalMethod::Exact && scene.shading.per_fragment()).then(|| {
+        (object.normals == NormalMethod::Exact && scene.shading.per_fragment()).then(|| {
             let world_from_object = object.transform().world_from_object();
             Self {
                 shape: object.shape,

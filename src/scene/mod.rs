@@ -472,6 +472,11 @@ impl ObjectSpec {
     }
 }
 
+/// The background of a scene that names none.
+pub const DEFAULT_BACKGROUND: Vec3 = Vec3::splat(0.08);
+/// The global ambient A of a scene that names none.
+pub const DEFAULT_GLOBAL_AMBIENT: Vec3 = Vec3::ZERO;
+
 /// A whole scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -518,8 +523,8 @@ impl Default for Scene {
             shading: ShadingFrequency::Fragment,
             convention: Convention::Lecture,
             viewer: ViewerMode::Local,
-            background: Vec3::splat(0.08),
-            global_ambient: Vec3::ZERO,
+            background: DEFAULT_BACKGROUND,
+            global_ambient: DEFAULT_GLOBAL_AMBIENT,
             camera: Camera::default(),
             lights: vec![LightSpec::point(Vec3::new(5.0, 5.0, 5.0))],
             objects: vec![
