@@ -412,6 +412,39 @@ fn gpu_renders_match_cpu_renders() {
     }
 }
 
+/// Back faces are culled for closed shapes on both renderers: from inside a tessellated
+/// sphere nothing shows, while a plane seen from below still does (it has two sides).
+#[test]
+fn back_faces_are_culled_alike_on_gpu_and_cpu() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let (w, h) = (64, 48);
+    let drawn = |frame: &Frame| frame.objects.iter().filter(|&&id| id != Frame::BACKGROUND).count();
+    let mut inside = one_object_scene(Shape::Sphere, Model::Blinn, ShadingFrequency::Fragment);
+    inside.objects[0].normals = NormalMethod::Gradient;
+    inside.camera.eye = Vec3::new(0.0, 0.0, 0.2);
+    inside.camera.target = Vec3::new(0.0, 0.0, -1.0);
+    let background = [0, 1, 2].map(|k| (inside.background[k] * 255.0).round() as u8);
+    assert_eq!(
+        drawn(&cpu_render(&inside, w, h, SphereMode::Tessellated)),
+        0,
+        "inside the sphere, CPU"
+    );
+    let image = gpu.render(&inside, w, h).expect("GPU render");
+    assert!(
+        image.pixels().all(|p| p.0[..3] == background),
+        "inside the sphere the GPU shows only the background"
+    );
+    let mut below = one_object_scene(Shape::Plane, Model::Blinn, ShadingFrequency::Fragment);
+    below.camera.eye = Vec3::new(0.0, -3.0, 2.0);
+    let cpu = cpu_render(&below, 160, 120, SphereMode::Tessellated);
+    assert!(drawn(&cpu) > 2000, "the plane from below, CPU: {} pixels", drawn(&cpu));
+    compare_with_cpu(
+        &cpu,
+        &gpu.render(&below, 160, 120).expect("GPU render"),
+        "the plane from below",
+    );
+}
+
 /// At least 99.5 % of pixels within 1/255 per channel, none off by more than 3/255 away from
 /// silhouettes, and the object covering the image.
 fn compare_with_cpu(cpu: &Frame, image: &image::RgbaImage, what: &str) {

@@ -235,10 +235,11 @@ fn screen_triangles(
                 },
             })
             .collect();
+        let front_faces_only = scene.objects[object.index].shape.front_faces_only();
         for t in mesh.indices.chunks_exact(3) {
             let corners = [0, 1, 2].map(|k| vertices[t[k] as usize]);
             for triangle in clip_near(corners) {
-                if let Some(s) = to_screen(&triangle, view, object.index as u32) {
+                if let Some(s) = to_screen(&triangle, view, object.index as u32, front_faces_only) {
                     out.push(s);
                 }
             }
@@ -266,7 +267,11 @@ fn clip_near(v: [ClipVertex; 3]) -> impl Iterator<Item = [ClipVertex; 3]> {
     (1..len.saturating_sub(1)).map(move |k| [polygon[0], polygon[k], polygon[k + 1]])
 }
 
-fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32) -> Option<ScreenTriangle> {
+/// The triangle on screen, or `None` where it covers no area, lies above or below the frame,
+/// or faces away while `front_faces_only` (counter-clockwise in normalized device coordinates
+/// is the front, as the GPU's default; the screen's y runs down, so a front face's signed area
+/// is negative there).
+fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32, front_faces_only: bool) -> Option<ScreenTriangle> {
     let s = v.map(|c| {
         let inv_w = 1.0 / c.clip.w;
         ScreenVertex {
@@ -282,7 +287,7 @@ fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32) -> Option<ScreenTria
     });
     let mut s = s;
     let area = edge((s[0].x, s[0].y), (s[1].x, s[1].y), (s[2].x, s[2].y));
-    if area == 0.0 || !area.is_finite() {
+    if area == 0.0 || !area.is_finite() || (front_faces_only && area > 0.0) {
         return None;
     }
     if area < 0.0 {
@@ -408,7 +413,8 @@ impl Band<'_> {
 
 /// Rasterizes a world-space `mesh` carrying one attribute per vertex, and returns per pixel the
 /// perspective-correct interpolated attribute of the nearest triangle (`None` where none is).
-/// The ground truth uses it to find each pixel's patch and (u, v) on the teapot.
+/// The ground truth uses it to find each pixel's patch and (u, v) on the teapot, whose back
+/// faces are culled as the renderers cull them.
 #[must_use]
 pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes: &[Vec3]) -> Vec<Option<Vec3>> {
     let size = (view.width * view.height) as usize;
@@ -427,7 +433,7 @@ pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes
             }
         });
         for triangle in clip_near(corners) {
-            let Some(s) = to_screen(&triangle, view, 0) else {
+            let Some(s) = to_screen(&triangle, view, 0, true) else {
                 continue;
             };
             s.for_each_pixel(0..view.height, view.width, |x, y, pixel| {

@@ -6,8 +6,8 @@ use super::{ExactSurface, View, draw_objects};
 use crate::geometry::ray_triangle;
 use crate::scene::Scene;
 
-/// The nearest surface under pixel (x, y) of `view`: the object index, and the world point and
-/// normal per-fragment shading uses there (the meshes at their current level; for
+/// The nearest surface under pixel (x, y) of `view`, as the renderers draw it (back faces culled
+/// where they cull them): the object index, and the world point and normal per-fragment shading uses there (the meshes at their current level; for
 /// `normals = "exact"` the point on the surface itself, as the renderers find it).
 #[must_use]
 pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
@@ -15,13 +15,15 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
     let mut best: Option<(f32, usize, Vec3, Vec3, Vec3)> = None;
     for object in draw_objects(scene, view) {
         let mesh = &object.mesh;
+        let front_faces_only = scene.objects[object.index].shape.front_faces_only();
         for t in mesh.indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
-            let Some((distance, u, v)) = ray_triangle(
-                origin,
-                direction,
-                [mesh.positions[a], mesh.positions[b], mesh.positions[c]],
-            ) else {
+            let corners = [mesh.positions[a], mesh.positions[b], mesh.positions[c]];
+            let faces_away = (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(direction) > 0.0;
+            if front_faces_only && faces_away {
+                continue;
+            }
+            let Some((distance, u, v)) = ray_triangle(origin, direction, corners) else {
                 continue;
             };
             if best.is_none_or(|(d, ..)| distance < d) {

@@ -264,6 +264,15 @@ pub enum Shape {
 }
 
 impl Shape {
+    /// Whether the shape is drawn with its front faces only (back-face culling, OpenGL's
+    /// `GL_CULL_FACE`): a closed surface's back faces lie behind its front faces, so drawing
+    /// them only costs time (a third of the plate's frame on lavapipe). The teapot is closed
+    /// but for its spout's mouth, which then shows what lies behind; the plane has two sides.
+    #[must_use]
+    pub fn front_faces_only(self) -> bool {
+        self != Shape::Plane
+    }
+
     /// The normal methods this shape takes (the first is the default). The teapot's partials
     /// are its gradient; on a plane every method gives the one cross-product normal.
     #[must_use]

@@ -461,6 +461,7 @@ impl MeshRenderer {
                 frequency: scene.shading,
                 flags: [frame.flags[0], frame.flags[1], frame.flags[3]],
                 surface,
+                front_faces_only: object.shape.front_faces_only(),
             };
             let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
             self.pipelines
@@ -520,6 +521,8 @@ struct Specialization {
     frequency: ShadingFrequency,
     flags: [u32; 3],
     surface: Surface,
+    /// Back faces culled ([`Shape::front_faces_only`]).
+    front_faces_only: bool,
 }
 
 fn build_pipeline(
@@ -566,7 +569,7 @@ fn build_pipeline(
             })],
         },
         primitive: wgpu::PrimitiveState {
-            cull_mode: None,
+            cull_mode: key.front_faces_only.then_some(wgpu::Face::Back),
             ..wgpu::PrimitiveState::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
