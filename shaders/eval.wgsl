@@ -26,7 +26,8 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
 
 // Three vec4 per case: o (xyz; w: patch index, or −1 for the unit sphere), d (xyz), seed (xy).
 @group(0) @binding(6) var<storage, read> s_cases: array<vec4<f32>>;
-// Two vec4 per case: the point (w = 0 where the ray misses the sphere) and its normal.
+// Two vec4 per case: the point (w = 0 where the ray misses the sphere or the patch solve
+// fails) and its normal.
 @group(0) @binding(7) var<storage, read_write> s_points: array<vec4<f32>>;
 
 @compute @workgroup_size(64)
@@ -38,15 +39,12 @@ fn cs_exact_point(@builtin(global_invocation_id) id: vec3<u32>) {
     let o = s_cases[3u * i];
     let d = s_cases[3u * i + 1u].xyz;
     let seed = s_cases[3u * i + 2u].xy;
-    var point: SurfacePoint;
-    var hit = 1.0;
+    var found: SurfaceHit;
     if o.w < 0.0 {
-        let sphere = exact_sphere_point(o.xyz, d);
-        point = sphere.point;
-        hit = select(0.0, 1.0, sphere.hit);
+        found = exact_sphere_point(o.xyz, d);
     } else {
-        point = exact_patch_point(load_net(u32(o.w)), o.xyz, d, seed, 1.0);
+        found = exact_patch_point(load_net(u32(o.w)), o.xyz, d, seed, 1.0);
     }
-    s_points[2u * i] = vec4<f32>(point.position, hit);
-    s_points[2u * i + 1u] = vec4<f32>(point.normal, 0.0);
+    s_points[2u * i] = vec4<f32>(found.point.position, select(0.0, 1.0, found.hit));
+    s_points[2u * i + 1u] = vec4<f32>(found.point.normal, 0.0);
 }

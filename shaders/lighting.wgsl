@@ -54,6 +54,15 @@ const MAX_ATTENUATION: f32 = 1.0e6;
 override MODEL: u32 = 2u;
 override CONVENTION: u32 = 2u;
 override VIEWER: u32 = 2u;
+// The same for the lights' kinds: 0 every light directional, 1 every light a point light
+// (the plate's one directional light: 10 % of its exact frame on lavapipe, which runs both
+// sides of a branch that varies), 2 each light's place.w.
+override LIGHTS: u32 = 2u;
+
+// Whether `light` is directional: fixed by LIGHTS, or read from place.w.
+fn is_directional(light: Light) -> bool {
+    return select(LIGHTS == 0u, light.place.w == 0.0, LIGHTS == 2u);
+}
 
 // The fixed value of a specialization, or the run-time flag where it is 2.
 fn specialized(fixed: u32, flag: u32) -> u32 {
@@ -124,7 +133,7 @@ fn view_vector(frame: Frame, p: vec3<f32>) -> vec4<f32> {
 fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, n: vec4<f32>, v: vec4<f32>) -> vec3<f32> {
     var l = vec4<f32>(0.0);
     var f = 1.0;
-    if light.place.w == 0.0 {
+    if is_directional(light) {
         l = safe_normalize(light.place.xyz);
     } else {
         let to_light = light.place.xyz - p;

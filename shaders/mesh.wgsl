@@ -107,13 +107,18 @@ fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
 }
 
 // The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
-// interpolated (u, v) (ExactSurface::point in src/render/mod.rs).
+// interpolated (u, v), or the interpolated point where that fails (ExactSurface::point in
+// src/render/mod.rs).
 @fragment
 fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
     let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
-    let point = to_world_point(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD));
+    let exact = exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD);
+    var point = SurfacePoint(in.world_position, in.world_normal);
+    if exact.hit {
+        point = to_world_point(exact.point);
+    }
     return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
 }
 

@@ -115,19 +115,20 @@ fn evaluate_patch(net: ControlNet, u: f32, v: f32) -> SurfaceDerivatives {
     );
 }
 
-// p, ∂p/∂u, ∂p/∂v at (u, v) from the Bernstein sums alone, for the Newton steps
-// (BicubicPatch::evaluate_partials): the columns of the result.
-fn evaluate_partials(net: ControlNet, u: f32, v: f32) -> mat3x3<f32> {
+// p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v at (u, v) from the Bernstein sums alone, for the Newton steps
+// and the shaded point (BicubicPatch::evaluate_partials).
+fn evaluate_partials(net: ControlNet, u: f32, v: f32) -> SurfaceDerivatives {
     let bu = bernstein(u);
     let du = bernstein_derivative(u);
     let bv = bernstein(v);
     let dv = bernstein_derivative(v);
     let along_u = rows_weighted(net, du);
     let across = rows_weighted(net, bu);
-    return mat3x3<f32>(
+    return SurfaceDerivatives(
         weighted(across[0], across[1], across[2], across[3], bv),
         weighted(along_u[0], along_u[1], along_u[2], along_u[3], bv),
         weighted(across[0], across[1], across[2], across[3], dv),
+        weighted(along_u[0], along_u[1], along_u[2], along_u[3], dv),
     );
 }
 
@@ -169,12 +170,12 @@ fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, step
     var t = 0.0;
     for (var k = 0u; k < steps; k = k + 1u) {
         let s = evaluate_partials(net, uv.x, uv.y);
-        let f = s[0] - (o + t * d);
+        let f = s.p - (o + t * d);
         // The inverse of [∂p/∂u, ∂p/∂v, −d] by cross products, as glam's Mat3::inverse.
         let c = -d;
-        let r0 = cross(s[2], c);
-        let r1 = cross(c, s[1]);
-        let r2 = cross(s[1], s[2]);
+        let r0 = cross(s.dv, c);
+        let r1 = cross(c, s.du);
+        let r2 = cross(s.du, s.dv);
         let det = dot(c, r2);
         if abs(det) < 1.0e-12 {
             return vec4<f32>(uv, t, 0.0);
@@ -186,17 +187,21 @@ fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, step
     return vec4<f32>(uv, t, 1.0);
 }
 
+// A surface point, and whether the ray found it (a miss or a failed solve: hit = false).
+struct SurfaceHit {
+    point: SurfacePoint,
+    hit: bool,
+}
+
 // The patch point the view ray through chord point o (direction d, object space) hits, by
-// FRAGMENT_NEWTON_STEPS Newton steps from seed; the point at seed where the solve fails
-// (exact_patch_point). The last iterate is evaluated once, for the residual and the point.
-fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfacePoint {
-    let start = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
-    let solved = ray_patch(net, o, d, start, FRAGMENT_NEWTON_STEPS);
-    let at = evaluate_patch(net, solved.x, solved.y);
-    if solved.w != 0.0 && length(at.p - (o + solved.z * d)) < FRAGMENT_NEWTON_TOLERANCE {
-        return point_from(at, solved.xy, outward);
-    }
-    return patch_point(net, start, outward);
+// FRAGMENT_NEWTON_STEPS Newton steps from seed, and its normal, both from the Bernstein sums;
+// hit = false where the solve fails (exact_patch_point). Nothing is evaluated for a fallback:
+// the caller shades the interpolated point there, so a fragment pays for no second surface.
+fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
+    let solved = ray_patch(net, o, d, clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0)), FRAGMENT_NEWTON_STEPS);
+    let at = evaluate_partials(net, solved.x, solved.y);
+    let converged = solved.w != 0.0 && length(at.p - (o + solved.z * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    return SurfaceHit(point_from(at, solved.xy, outward), converged);
 }
 
 // Both roots t0 ≤ t1 of |o + t d| = 1 in xy, z = 0 when they are not real (ray_unit_sphere).
@@ -218,18 +223,13 @@ fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     return select(fallback, n.xyz, n.w != 0.0);
 }
 
-struct SphereHit {
-    point: SurfacePoint,
-    hit: bool,
-}
-
 // Where the view ray through o (direction d, object space) enters the unit sphere, with the
 // gradient normal n = p; hit = false where it misses (exact_sphere_point).
-fn exact_sphere_point(o: vec3<f32>, d: vec3<f32>) -> SphereHit {
+fn exact_sphere_point(o: vec3<f32>, d: vec3<f32>) -> SurfaceHit {
     let roots = ray_unit_sphere(o, d);
     let position = o + roots.x * d;
     let point = SurfacePoint(position, normalize_or(position, vec3<f32>(0.0, 1.0, 0.0)));
-    return SphereHit(point, roots.z != 0.0);
+    return SurfaceHit(point, roots.z != 0.0);
 }
 
 // The sphere point a fragment on the sphere's mesh shades: the ray's entry, or where rounding

@@ -7,7 +7,7 @@
 use glam::Vec3;
 use shading_explorer::geometry::{
     FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, NormalMethod, TEAPOT_OUTWARD, exact_patch_point,
-    exact_sphere_point, ray_patch, teapot_patches,
+    exact_sphere_point, patch_point, ray_patch, teapot_patches,
 };
 use shading_explorer::render::cpu::{Frame, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
@@ -275,10 +275,10 @@ fn borderline(case: &ExactCase) -> bool {
     };
     let patch = &teapot_patches()[patch];
     let seed = seed.clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
-    let normal = exact_patch_point(patch, o, d, seed, TEAPOT_OUTWARD).normal;
+    let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
     let grazing = normal.dot(d.normalize_or_zero()).abs() < 0.2;
     let residual = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS)
-        .map(|(uv, t)| (patch.evaluate(uv.x, uv.y).p - (o + t * d)).length());
+        .map(|(uv, t)| (patch.evaluate_partials(uv.x, uv.y).p - (o + t * d)).length());
     grazing || residual.is_some_and(|r| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
 }
 
@@ -298,7 +298,7 @@ fn exact_surface_shader_matches_geometry() {
         let cpu = match *case {
             ExactCase::Sphere { o, d } => exact_sphere_point(o, d),
             ExactCase::Patch { patch, o, d, seed } => {
-                Some(exact_patch_point(&teapot_patches()[patch], o, d, seed, TEAPOT_OUTWARD))
+                exact_patch_point(&teapot_patches()[patch], o, d, seed, TEAPOT_OUTWARD)
             }
         };
         if let Some(g) = g {
@@ -408,6 +408,33 @@ fn gpu_renders_match_cpu_renders() {
                     compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), &what);
                 }
             }
+        }
+    }
+}
+
+/// The mesh pipelines specialized for directional lights only, point lights only and a mix
+/// (the LIGHTS override) draw what the CPU draws, on the exact teapot and sphere.
+#[test]
+fn light_kind_specializations_match_cpu_renders() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let directional = LightSpec {
+        position: None,
+        direction: Some(Vec3::new(-0.3, 1.0, 0.6)),
+        ..LightSpec::default()
+    };
+    let point = with_conventions(Scene::default(), false).lights[0];
+    let mixes = [vec![directional], vec![point], vec![point, directional]];
+    for shape in [Shape::Teapot, Shape::Sphere] {
+        for lights in &mixes {
+            let mut scene = one_object_scene(shape, Model::Blinn, ShadingFrequency::Fragment);
+            scene.lights.clone_from(lights);
+            let cpu = cpu_render(&scene, 160, 120, SphereMode::Tessellated);
+            let what = format!(
+                "{shape:?} with {} lights ({} directional)",
+                lights.len(),
+                lights.iter().filter(|l| l.direction.is_some()).count()
+            );
+            compare_with_cpu(&cpu, &gpu.render(&scene, 160, 120).expect("GPU render"), &what);
         }
     }
 }

@@ -109,22 +109,29 @@ impl BicubicPatch {
 }
 
 impl BicubicPatch {
-    /// p, ∂p/∂u and ∂p/∂v at (u, v) from the Bernstein sums alone: what a Newton step needs,
-    /// for about half the work of [`BicubicPatch::evaluate`] (p rounds differently from de
-    /// Casteljau's by an ulp or so; collapsed edges are not exactly one point).
+    /// p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v at (u, v) from the Bernstein sums alone: what a Newton
+    /// step and the shaded point need, for about half the work of [`BicubicPatch::evaluate`]
+    /// (p rounds differently from de Casteljau's by an ulp or so; collapsed edges are not
+    /// exactly one point, which only the mesh's degenerate triangles need).
     #[must_use]
-    pub fn evaluate_partials(&self, u: f32, v: f32) -> (Vec3, Vec3, Vec3) {
+    pub fn evaluate_partials(&self, u: f32, v: f32) -> SurfaceDerivatives {
         let (bu, du) = (bernstein(u), bernstein_derivative(u));
         let (bv, dv) = (bernstein(v), bernstein_derivative(v));
-        let (mut p, mut pu, mut pv) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        let mut out = SurfaceDerivatives {
+            p: Vec3::ZERO,
+            du: Vec3::ZERO,
+            dv: Vec3::ZERO,
+            duv: Vec3::ZERO,
+        };
         for (i, row) in self.control.iter().enumerate() {
             let along_u = du[0] * row[0] + du[1] * row[1] + du[2] * row[2] + du[3] * row[3];
             let across = bu[0] * row[0] + bu[1] * row[1] + bu[2] * row[2] + bu[3] * row[3];
-            p += bv[i] * across;
-            pu += bv[i] * along_u;
-            pv += dv[i] * across;
+            out.p += bv[i] * across;
+            out.du += bv[i] * along_u;
+            out.dv += dv[i] * across;
+            out.duv += dv[i] * along_u;
         }
-        (p, pu, pv)
+        out
     }
 }
 

@@ -19,7 +19,10 @@ pub use ray::{
     ray_patch, ray_triangle, ray_unit_sphere, sphere_fragment_point,
 };
 pub use sphere::{sphere, sphere_derivatives};
-pub use teapot::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, teapot, teapot_chord_sag, teapot_patches};
+pub use teapot::{
+    TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, mesh_chord_sag, outline_grids, teapot, teapot_chord_sag, teapot_outline,
+    teapot_patches,
+};
 pub use transform::Transform;
 
 use glam::Vec3;

@@ -49,9 +49,9 @@ pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32
     let mut uv = start.clamp(Vec2::ZERO, Vec2::ONE);
     let mut t = 0.0;
     for _ in 0..steps {
-        let (p, du, dv) = patch.evaluate_partials(uv.x, uv.y);
-        let f = p - (o + t * d);
-        let jacobian = Mat3::from_cols(du, dv, -d);
+        let at = patch.evaluate_partials(uv.x, uv.y);
+        let f = at.p - (o + t * d);
+        let jacobian = Mat3::from_cols(at.du, at.dv, -d);
         if jacobian.determinant().abs() < 1e-12 {
             return None;
         }
@@ -106,18 +106,14 @@ pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 /// The point of the patch that the view ray through the chord point `o` (direction `d`,
 /// object space) hits, by [`FRAGMENT_NEWTON_STEPS`] Newton steps from the interpolated
 /// parameters `seed`, and the patch normal there (limit normal at collapsed edges, `outward`
-/// = +1 or −1 for the data's orientation). Where the solve leaves the patch, does not converge
-/// or meets a singular Jacobian, the point and normal at `seed` itself.
+/// = +1 or −1 for the data's orientation), both from the Bernstein sums. `None` where the solve
+/// leaves the patch, does not converge or meets a singular Jacobian: the renderers then shade
+/// the interpolated point and normal (never a NaN, never a hole).
 #[must_use]
-pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> SurfacePoint {
-    let seed = seed.clamp(Vec2::ZERO, Vec2::ONE);
-    if let Some((uv, t)) = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS) {
-        let at = patch.evaluate(uv.x, uv.y);
-        if (at.p - (o + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE {
-            return point_from(&at, uv, outward);
-        }
-    }
-    patch_point(patch, seed, outward)
+pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> Option<SurfacePoint> {
+    let (uv, t) = ray_patch(patch, o, d, seed.clamp(Vec2::ZERO, Vec2::ONE), FRAGMENT_NEWTON_STEPS)?;
+    let at = patch.evaluate_partials(uv.x, uv.y);
+    ((at.p - (o + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE).then(|| point_from(&at, uv, outward))
 }
 
 /// The patch's point and unit normal at `uv` (limit normal at collapsed edges).

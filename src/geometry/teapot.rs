@@ -49,22 +49,158 @@ fn fitted_patches() -> Vec<BicubicPatch> {
 #[must_use]
 pub fn teapot(level: u32) -> Mesh {
     let level = level.max(1);
+    teapot_with_grids(&[[level, level]; TEAPOT_PATCH_COUNT])
+}
+
+/// The teapot's outline mesh at `level`: each patch cut along u and along v only as finely as
+/// that direction's own curvature asks, so that no chord sags more than the uniform grid's
+/// worst at `level` ([`outline_grids`]). For shading that does not come from the triangles
+/// (exact normals per fragment), where they carry only the outline and the depth.
+#[must_use]
+pub fn teapot_outline(level: u32) -> Mesh {
+    teapot_with_grids(&outline_grids(level.max(1)))
+}
+
+/// Per patch, the segments along u and along v of the outline mesh at `level`, within the
+/// sag the level-of-detail rule allows there, S (8 / level)², S being the uniform grid's
+/// largest sag at 8 ([`teapot_chord_sag`]; sag falls as 1/n²). Each direction starts at
+/// ⌈level √(s / S)⌉ for its own chords' sag s at 8 segments, and the direction whose chords
+/// sag most gains a segment until the patch's triangles (diagonals included) are within; edges
+/// two patches share then take the larger count, so the grids meet without cracks. Computed
+/// once per level.
+#[must_use]
+pub fn outline_grids(level: u32) -> Vec<[u32; 2]> {
+    type Cache = std::sync::Mutex<std::collections::HashMap<u32, Vec<[u32; 2]>>>;
+    static GRIDS: std::sync::OnceLock<Cache> = std::sync::OnceLock::new();
+    let cache = GRIDS.get_or_init(Cache::default);
+    let mut grids = cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    grids.entry(level).or_insert_with(|| graded_grids(level)).clone()
+}
+
+fn graded_grids(level: u32) -> Vec<[u32; 2]> {
+    static SAGS: std::sync::OnceLock<(Vec<[f32; 2]>, f32)> = std::sync::OnceLock::new();
+    let (sags, worst) = SAGS.get_or_init(|| {
+        let patches = teapot_patches();
+        let sags = patches.iter().map(|p| [0, 1].map(|d| direction_sag(p, d, 8))).collect();
+        (sags, teapot_chord_sag(8))
+    });
+    let allowed = worst * (8.0 / level as f32).powi(2);
+    let mut counts: Vec<u32> = Vec::with_capacity(2 * sags.len());
+    for (index, sag) in sags.iter().enumerate() {
+        let mut grid = sag.map(|s| ((level as f32 * (s / worst).sqrt()).ceil() as u32).clamp(1, level));
+        while grid.iter().any(|&n| n < level) && patch_sag(index, grid) > allowed {
+            let coarser = if sag[0] / (grid[0] * grid[0]) as f32 >= sag[1] / (grid[1] * grid[1]) as f32 {
+                0
+            } else {
+                1
+            };
+            let d = if grid[coarser] < level { coarser } else { 1 - coarser };
+            grid[d] += 1;
+        }
+        counts.extend(grid);
+    }
+    for class in shared_edge_classes() {
+        let most = class.iter().map(|&node| counts[node]).max().unwrap_or(1);
+        for &node in &class {
+            counts[node] = most;
+        }
+    }
+    counts.chunks_exact(2).map(|c| [c[0], c[1]]).collect()
+}
+
+/// The largest chord sag of patch `index` cut into `grid` (see [`mesh_chord_sag`]).
+fn patch_sag(index: usize, grid: [u32; 2]) -> f32 {
     let mut mesh = Mesh::default();
-    for (index, patch) in teapot_patches().iter().enumerate() {
-        let first = mesh.positions.len() as u32;
-        for i in 0..=level {
-            let v = i as f32 / level as f32;
-            for j in 0..=level {
-                let u = j as f32 / level as f32;
-                let point = patch_point(patch, Vec2::new(u, v), TEAPOT_OUTWARD);
-                mesh.positions.push(point.position);
-                mesh.normals.push(point.normal);
-                mesh.surface.push(Vec3::new(u, v, index as f32));
+    push_patch(&mut mesh, index, grid);
+    mesh_chord_sag(&mesh)
+}
+
+/// The largest chord sag of `patch`'s lines along `direction` (0: u, 1: v) cut into
+/// `segments`, over 17 lines across the other direction: the chord's midpoint against the
+/// curve's.
+fn direction_sag(patch: &BicubicPatch, direction: usize, segments: u32) -> f32 {
+    let at = |t: f32, across: f32| {
+        let (u, v) = if direction == 0 { (t, across) } else { (across, t) };
+        patch.evaluate(u, v).p
+    };
+    let mut sag = 0.0f32;
+    for line in 0..=16 {
+        let across = line as f32 / 16.0;
+        for k in 0..segments {
+            let (a, b) = (k as f32 / segments as f32, (k + 1) as f32 / segments as f32);
+            let chord = 0.5 * (at(a, across) + at(b, across));
+            sag = sag.max((at(0.5 * (a + b), across) - chord).length());
+        }
+    }
+    sag
+}
+
+/// Classes of grid counts that must be equal: node 2k is patch k's count along u (its v = 0
+/// and v = 1 edges run along u), node 2k + 1 its count along v (the u = 0 and u = 1 edges). Two
+/// nodes share a class when their edges coincide, forwards or backwards; edges collapsed to a
+/// point join nothing.
+fn shared_edge_classes() -> Vec<Vec<usize>> {
+    let patches = teapot_patches();
+    let edges: Vec<(usize, [Vec3; 4])> = patches
+        .iter()
+        .enumerate()
+        .flat_map(|(k, p)| {
+            let c = &p.control;
+            let column = |j: usize| [c[0][j], c[1][j], c[2][j], c[3][j]];
+            [
+                (2 * k, c[0]),
+                (2 * k, c[3]),
+                (2 * k + 1, column(0)),
+                (2 * k + 1, column(3)),
+            ]
+        })
+        .filter(|(_, e)| e.iter().any(|&p| p != e[0]))
+        .collect();
+    let mut class: Vec<usize> = (0..2 * patches.len()).collect();
+    for (i, (a, edge_a)) in edges.iter().enumerate() {
+        for (b, edge_b) in &edges[i + 1..] {
+            let mut reversed = *edge_b;
+            reversed.reverse();
+            if edge_a == edge_b || *edge_a == reversed {
+                let (from, to) = (class[*a], class[*b]);
+                class.iter_mut().filter(|c| **c == from).for_each(|c| *c = to);
             }
         }
-        mesh.push_grid(first, level, level, TEAPOT_OUTWARD > 0.0);
+    }
+    let mut classes: Vec<Vec<usize>> = Vec::new();
+    for label in 0..class.len() {
+        let members: Vec<usize> = (0..class.len()).filter(|&n| class[n] == label).collect();
+        if members.len() > 1 {
+            classes.push(members);
+        }
+    }
+    classes
+}
+
+/// The teapot with patch k cut into `grids[k]` = [segments along u, along v].
+fn teapot_with_grids(grids: &[[u32; 2]]) -> Mesh {
+    let mut mesh = Mesh::default();
+    for (index, &grid) in grids.iter().enumerate() {
+        push_patch(&mut mesh, index, grid);
     }
     mesh
+}
+
+/// Appends patch `index` cut into `[columns, rows]` quads (along u, along v) to `mesh`.
+fn push_patch(mesh: &mut Mesh, index: usize, [columns, rows]: [u32; 2]) {
+    let patch = &teapot_patches()[index];
+    let first = mesh.positions.len() as u32;
+    for i in 0..=rows {
+        let v = i as f32 / rows as f32;
+        for j in 0..=columns {
+            let u = j as f32 / columns as f32;
+            let point = patch_point(patch, Vec2::new(u, v), TEAPOT_OUTWARD);
+            mesh.positions.push(point.position);
+            mesh.normals.push(point.normal);
+            mesh.surface.push(Vec3::new(u, v, index as f32));
+        }
+    }
+    mesh.push_grid(first, rows, columns, TEAPOT_OUTWARD > 0.0);
 }
 
 /// The largest distance, over the triangles of the `level` tessellation, between a point of a
@@ -72,7 +208,12 @@ pub fn teapot(level: u32) -> Mesh {
 /// sag, in the teapot's own units. It falls as 1/level² (measured in the tests).
 #[must_use]
 pub fn teapot_chord_sag(level: u32) -> f32 {
-    let mesh = teapot(level);
+    mesh_chord_sag(&teapot(level))
+}
+
+/// The largest chord sag of a teapot `mesh` (see [`teapot_chord_sag`]).
+#[must_use]
+pub fn mesh_chord_sag(mesh: &Mesh) -> f32 {
     let patches = teapot_patches();
     let weights = [[1.0, 1.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0]];
     let mut sag = 0.0f32;

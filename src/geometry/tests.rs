@@ -289,21 +289,19 @@ fn exact_patch_point_finds_the_hit_from_a_chord_seed() {
         // A view ray 30° off the normal, through the chord point.
         let tangent = normal.any_orthonormal_vector();
         let d = -(normal + 0.577 * tangent);
-        let point = exact_patch_point(patch, chord, d, glam::Vec2::new(seed.x, seed.y), TEAPOT_OUTWARD);
+        let Some(point) = exact_patch_point(patch, chord, d, glam::Vec2::new(seed.x, seed.y), TEAPOT_OUTWARD) else {
+            continue;
+        };
         assert!(
             point.position.is_finite() && (point.normal.length() - 1.0).abs() < 1e-4,
             "{k}: {point:?}"
         );
         let off_ray = (point.position - chord).cross(d.normalize()).length();
-        if off_ray < FRAGMENT_NEWTON_TOLERANCE {
-            converged += 1;
-        } else {
-            let at_seed = patch.evaluate(seed.x.clamp(0.0, 1.0), seed.y.clamp(0.0, 1.0)).p;
-            assert!(
-                (point.position - at_seed).length() < 1e-5,
-                "{k}: a failed solve keeps the seed"
-            );
-        }
+        assert!(
+            off_ray < FRAGMENT_NEWTON_TOLERANCE,
+            "{k}: a solve that converged lies on the ray, {off_ray} off"
+        );
+        converged += 1;
     }
     let tried = mesh.triangle_count().div_ceil(7);
     assert!(converged * 10 >= tried * 9, "{converged} of {tried} solves converged");
@@ -369,4 +367,55 @@ fn teapot_face_and_averaged_normals_come_from_its_triangles() {
         fine < 0.5 * coarse && coarse > 0.0,
         "mean lean {coarse} at 4, {fine} at 16"
     );
+}
+
+/// The outline mesh stays within the sag the level-of-detail rule allows at its level (or the
+/// uniform grid's own, where that is larger), with at most two thirds of its triangles.
+#[test]
+fn outline_mesh_sags_no_more_than_the_uniform_grid_with_fewer_triangles() {
+    for level in [4, 6, 9, 12, 24] {
+        let (outline, uniform) = (teapot_outline(level), teapot(level));
+        let allowed = (teapot_chord_sag(8) * (8.0 / level as f32).powi(2)).max(teapot_chord_sag(level));
+        let sag = mesh_chord_sag(&outline);
+        assert!(sag <= allowed, "level {level}: sag {sag} over {allowed}");
+        assert!(
+            outline.triangle_count() * 3 < uniform.triangle_count() * 2,
+            "level {level}: {} triangles against {}",
+            outline.triangle_count(),
+            uniform.triangle_count()
+        );
+    }
+}
+
+/// Total length of the edges that only one triangle uses, with vertices matched by position.
+fn open_edge_length(mesh: &Mesh) -> f32 {
+    let key = |p: Vec3| (p * 1e5).round().to_array().map(|c| c as i64);
+    let mut uses: std::collections::HashMap<([i64; 3], [i64; 3]), (u32, f32)> = std::collections::HashMap::new();
+    for [a, b, c] in mesh.triangles() {
+        for (p, q) in [(a, b), (b, c), (c, a)] {
+            let (kp, kq) = (key(p), key(q));
+            let entry = uses
+                .entry(if kp < kq { (kp, kq) } else { (kq, kp) })
+                .or_insert((0, p.distance(q)));
+            entry.0 += 1;
+        }
+    }
+    uses.values().filter(|(n, _)| *n == 1).map(|(_, length)| length).sum()
+}
+
+/// Where patches meet, the outline mesh's grids meet without cracks: its open edges (the
+/// spout's mouth, the lid's and rim's free edges) are as long as the uniform grid's, where a
+/// crack would open both of its sides.
+#[test]
+fn outline_mesh_has_no_cracks() {
+    for level in [4, 9] {
+        let (outline, uniform) = (
+            open_edge_length(&teapot_outline(level)),
+            open_edge_length(&teapot(level)),
+        );
+        assert!(
+            (outline - uniform).abs() < 0.01 * uniform,
+            "level {level}: open edges {outline} against {uniform}"
+        );
+    }
 }

@@ -374,9 +374,10 @@ impl Band<'_> {
                 ShadingFrequency::Vertex => pixel.interpolate(|s| s.color),
                 ShadingFrequency::Fragment | ShadingFrequency::Normals => {
                     let chord = pixel.interpolate(|s| s.position);
+                    let normal = pixel.interpolate(|s| s.normal);
                     let (position, normal) = match &exact {
-                        Some(surface) => surface.point(shading.view, chord, pixel.interpolate(|s| s.surface)),
-                        None => (chord, pixel.interpolate(|s| s.normal)),
+                        Some(surface) => surface.point(shading.view, chord, pixel.interpolate(|s| s.surface), normal),
+                        None => (chord, normal),
                     };
                     shading.fragment_colour(material, position, normal)
                 }

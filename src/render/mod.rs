@@ -22,16 +22,29 @@ pub use view::View;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use crate::geometry::{
-    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, plane, sphere, sphere_fragment_point, teapot, teapot_patches,
+    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, plane, sphere, sphere_fragment_point, teapot,
+    teapot_outline, teapot_patches,
 };
 use crate::scene::{Scene, Shape};
 use crate::shading::Material;
 
-/// The object's mesh in its own space at `level` (see [`vertex_mesh`]).
+/// The object's mesh in its own space at `level`: the teapot's outline mesh where it is
+/// shaded on its exact surface ([`outline_only`]), else the uniform grid of [`vertex_mesh`].
 #[must_use]
 pub fn object_mesh(scene: &Scene, index: usize, level: u32) -> Mesh {
     let object = &scene.objects[index];
+    if outline_only(scene, index) {
+        return teapot_outline(level);
+    }
     vertex_mesh(object.shape, object.normals, level)
+}
+
+/// Whether object `index`'s triangles carry only its outline and depth: a teapot shaded per
+/// fragment on its exact surface, drawn on [`teapot_outline`] (each patch direction cut only as
+/// finely as its own curvature asks), which has about 60 % of the uniform grid's triangles.
+#[must_use]
+pub fn outline_only(scene: &Scene, index: usize) -> bool {
+    scene.objects[index].shape == Shape::Teapot && ExactSurface::of(scene, index).is_some()
 }
 
 /// A shape's mesh at `level` with the vertex normals of method `normals` (exact means the
@@ -110,10 +123,10 @@ impl ExactSurface {
 
     /// The world point and normal to shade where the view ray through the mesh point `chord`
     /// (world space) meets the surface: the sphere by ray/sphere, the teapot's patch refined
-    /// from the interpolated (u, v, patch) `surface`. See [`sphere_fragment_point`] and
-    /// [`exact_patch_point`].
+    /// from the interpolated (u, v, patch) `surface`, or where that solve fails the chord point
+    /// and the interpolated `normal`. See [`sphere_fragment_point`] and [`exact_patch_point`].
     #[must_use]
-    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3) -> (Vec3, Vec3) {
+    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3, normal: Vec3) -> (Vec3, Vec3) {
         let o = self.object_from_world.transform_point3(chord);
         let d = self.object_from_world.transform_vector3(view.ray_direction(chord));
         let point = match self.shape {
@@ -121,7 +134,10 @@ impl ExactSurface {
             Shape::Teapot => {
                 let patches = teapot_patches();
                 let patch = &patches[(surface.z.round().max(0.0) as usize).min(patches.len() - 1)];
-                exact_patch_point(patch, o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD)
+                match exact_patch_point(patch, o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD) {
+                    Some(point) => point,
+                    None => return (chord, normal),
+                }
             }
             Shape::Plane => crate::geometry::SurfacePoint {
                 position: o,

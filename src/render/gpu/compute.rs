@@ -67,8 +67,8 @@ impl Evaluator {
         }
     }
 
-    /// The exact point and normal of each case, as `fs_fragment_exact` and `fs_sphere_cast`
-    /// find them (`None` where the ray misses the sphere).
+    /// The exact point and normal of each case, as `fs_fragment_exact` and `fs_sphere_exact`
+    /// find them (`None` where the ray misses the sphere or the patch solve fails).
     pub fn exact_points(
         &self,
         context: &GpuContext,

@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use wgpu::util::DeviceExt as _;
 
 use crate::geometry::NormalMethod;
-use crate::render::{View, object_in_view, object_mesh, tessellation_level};
+use crate::render::{View, object_in_view, object_mesh, outline_only, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFrame, GpuLight, GpuObject};
 
@@ -146,6 +146,8 @@ struct MeshKey {
     shape: Shape,
     level: u32,
     normals: NormalMethod,
+    /// The teapot's outline mesh ([`crate::render::outline_only`]).
+    outline: bool,
 }
 
 /// A mesh on the GPU.
@@ -429,6 +431,7 @@ impl MeshRenderer {
         }
         self.draws.clear();
         self.triangles = 0;
+        let lights = light_kinds(scene);
         for (index, object) in scene.objects.iter().enumerate() {
             if !object_in_view(scene, index, view) {
                 continue;
@@ -444,6 +447,7 @@ impl MeshRenderer {
                 shape: object.shape,
                 level,
                 normals,
+                outline: outline_only(scene, index),
             };
             let frame_number = self.frame_number;
             let mesh = self
@@ -462,6 +466,7 @@ impl MeshRenderer {
                 flags: [frame.flags[0], frame.flags[1], frame.flags[3]],
                 surface,
                 front_faces_only: object.shape.front_faces_only(),
+                lights,
             };
             let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
             self.pipelines
@@ -514,8 +519,9 @@ enum Surface {
 }
 
 /// What a mesh pipeline is specialized for: the shading frequency and surface (which entry
-/// points) and the model, convention and viewer flags of `GpuFrame` (the WGSL override
-/// constants MODEL, CONVENTION and VIEWER), so the shader's branches on them fold away.
+/// points), the model, convention and viewer flags of `GpuFrame` (the WGSL override
+/// constants MODEL, CONVENTION and VIEWER) and the kinds of the lights (LIGHTS), so the
+/// shader's branches on them fold away (lavapipe runs both sides of a branch that varies).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 struct Specialization {
     frequency: ShadingFrequency,
@@ -523,6 +529,22 @@ struct Specialization {
     surface: Surface,
     /// Back faces culled ([`Shape::front_faces_only`]).
     front_faces_only: bool,
+    /// LIGHTS: 0 when every light is directional, 1 when every light is a point light, 2 mixed.
+    lights: u32,
+}
+
+/// The LIGHTS specialization of `scene`'s lights (see [`Specialization::lights`]).
+fn light_kinds(scene: &Scene) -> u32 {
+    let points = scene
+        .lights
+        .iter()
+        .filter(|l| matches!(scene.light(l).kind, crate::shading::LightKind::Point(_)))
+        .count();
+    match points {
+        0 => 0,
+        p if p == scene.lights.len() => 1,
+        _ => 2,
+    }
 }
 
 fn build_pipeline(
@@ -550,6 +572,7 @@ fn build_pipeline(
         ("CONVENTION", convention),
         ("VIEWER", viewer),
         ("NORMALS_VIEW", normals_view),
+        ("LIGHTS", f64::from(key.lights)),
     ];
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
