@@ -138,17 +138,13 @@ fn inward_sign(t: f32) -> f32 {
 }
 
 // Unit normal along ∂p/∂u × ∂p/∂v, with the limit normal where the cross product vanishes
-// (parametric_normal); w = 0 when no derivative helps.
+// (parametric_normal); w = 0 when no derivative helps. The direction is chosen first and
+// normalized once: lavapipe runs every side of a branch that varies across a block.
 fn parametric_normal(d: SurfaceDerivatives, inward: vec2<f32>) -> vec4<f32> {
     let cross_product = cross(d.du, d.dv);
     let scale = max(dot(d.du, d.du), dot(d.dv, d.dv));
-    if length(cross_product) > DEGENERATE_RATIO * scale {
-        return safe_normalize(cross_product);
-    }
-    if dot(d.dv, d.dv) < dot(d.du, d.du) {
-        return safe_normalize(inward.x * cross(d.du, d.duv));
-    }
-    return safe_normalize(inward.y * cross(d.duv, d.dv));
+    let limit = select(inward.y * cross(d.duv, d.dv), inward.x * cross(d.du, d.duv), dot(d.dv, d.dv) < dot(d.du, d.du));
+    return safe_normalize(select(limit, cross_product, length(cross_product) > DEGENERATE_RATIO * scale));
 }
 
 // The patch's point and unit normal at uv (patch_point); +y where no normal exists.
