@@ -681,3 +681,41 @@ fn without_an_adapter_render_falls_back_to_the_cpu_and_says_what_to_install() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no GPU adapter found"));
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// The number after `key` in `text`.
+fn number_after(text: &str, key: &str) -> f64 {
+    let rest = &text[text.find(key).unwrap_or_else(|| panic!("{key:?} in {text}")) + key.len()..];
+    let word = rest.split_whitespace().next().unwrap_or_default();
+    word.parse()
+        .unwrap_or_else(|_| panic!("a number after {key:?} in {text}"))
+}
+
+/// `bench --accuracy` reports the frame's error against the ground truth and the peer's
+/// method's beside it: exact normals per fragment are far more accurate inside than per-vertex
+/// shading at freeglut's level 7.
+#[test]
+fn bench_accuracy_reports_the_error_beside_the_peers_method() {
+    let output = binary()
+        .args([
+            "bench",
+            "scenes/teapot.toml",
+            "--backend",
+            "cpu",
+            "--frames",
+            "1",
+            "--size",
+            "96x96",
+            "--accuracy",
+        ])
+        .output()
+        .expect("runs");
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{text} {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let own = number_after(&text, "error: interior RMS ");
+    let peer = number_after(&text, "(the peer's method): interior RMS ");
+    assert!(own < 1.0 && peer > 4.0 * own, "own {own}, peer's method {peer}: {text}");
+}

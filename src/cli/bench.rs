@@ -32,6 +32,35 @@ pub struct BenchArgs {
     /// a dragged slider does, and report how the resident memory grew after warm-up.
     #[arg(long)]
     pub soak: bool,
+    /// Also measure the frame's error against the ground truth (ray-cast spheres, ray/patch
+    /// teapots) at the same size, inside and on the outline, and that of the speed peer's
+    /// method (per-vertex shading at level 7, as freeglut tessellates the teapot) beside it.
+    #[arg(long)]
+    pub accuracy: bool,
+}
+
+/// The tessellation level of the speed peer's method (freeglut's teapot, `glutSolidTeapot`).
+const PEER_LEVEL: u32 = 7;
+
+/// The interior and outline RMS of `scene` and of the peer's method against the ground truth
+/// at `width` × `height`, in 8-bit steps, as one line.
+fn accuracy(scene: &crate::scene::Scene, width: u32, height: u32) -> String {
+    use crate::analysis::chart::{Method, configure};
+    use crate::analysis::{ground_truth, measure};
+    let truth = ground_truth(scene, width, height);
+    let error =
+        |scene: &crate::scene::Scene| measure(&cpu_render(scene, width, height, SphereMode::Tessellated), &truth);
+    let own = error(scene);
+    let peer_method = Method {
+        model: scene.model,
+        shading: crate::scene::ShadingFrequency::Vertex,
+        normals: crate::geometry::NormalMethod::Gradient,
+    };
+    let peer = error(&configure(scene, peer_method, Some(PEER_LEVEL)));
+    format!(
+        " error: interior RMS {:.3} (max {}) outline RMS {:.2} over {} and {} pixels; per vertex at level {PEER_LEVEL} (the peer's method): interior RMS {:.3} outline RMS {:.2}",
+        own.rmse, own.max, own.silhouette_rmse, own.pixels, own.silhouette_pixels, peer.rmse, peer.silhouette_rmse
+    )
 }
 
 /// Frames after which the soak's resident memory is first read (caches and pipelines made).
@@ -119,8 +148,13 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
         ),
         (true, ..) => format!(" soak: resident memory unknown (fewer than {SOAK_WARM_UP_FRAMES} frames, or no /proc)"),
     };
+    let accuracy = if args.accuracy {
+        accuracy(&scene, width, height)
+    } else {
+        String::new()
+    };
     Ok(format!(
-        "frames {} size {width}x{height} samples {samples_per_pixel} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median){soak}",
+        "frames {} size {width}x{height} samples {samples_per_pixel} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median){soak}{accuracy}",
         t.frames,
         t.mean_ms,
         t.median_ms,
