@@ -59,6 +59,17 @@ override VIEWER: u32 = 2u;
 // sides of a branch that varies), 2 each light's place.w.
 override LIGHTS: u32 = 2u;
 
+// The number of lights the mesh pipelines are built for, or NO_LIGHT_COUNT (the default, the
+// compute shader) to read Frame.flags.z. A loop bounded by a uniform in a vertex shader leaked
+// about 8 bytes a triangle every frame in lavapipe's vertex stage (the Gouraud plate at level
+// 24: 7 MB a frame); a bound fixed when the pipeline is built does not, and unrolls.
+const NO_LIGHT_COUNT: u32 = 4294967295u;
+override LIGHT_COUNT: u32 = NO_LIGHT_COUNT;
+
+fn light_count() -> u32 {
+    return select(LIGHT_COUNT, u_frame.flags.z, LIGHT_COUNT == NO_LIGHT_COUNT);
+}
+
 // Whether `light` is directional: fixed by LIGHTS, or read from place.w.
 fn is_directional(light: Light) -> bool {
     return select(LIGHTS == 0u, light.place.w == 0.0, LIGHTS == 2u);
@@ -174,7 +185,7 @@ fn shade(material: Material, p: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
     let n = safe_normalize(normal);
     let v = view_vector(u_frame, p);
     var sum = material.emission.xyz + material.ambient.xyz * u_frame.global_ambient.xyz;
-    for (var i = 0u; i < u_frame.flags.z; i = i + 1u) {
+    for (var i = 0u; i < light_count(); i = i + 1u) {
         sum = sum + light_total(s_lights[i], u_frame, material, p, n, v);
     }
     return sum;

@@ -467,6 +467,7 @@ impl MeshRenderer {
                 surface,
                 front_faces_only: object.shape.front_faces_only(),
                 lights,
+                light_count: scene.lights.len() as u32,
             };
             let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
             self.pipelines
@@ -520,7 +521,8 @@ enum Surface {
 
 /// What a mesh pipeline is specialized for: the shading frequency and surface (which entry
 /// points), the model, convention and viewer flags of `GpuFrame` (the WGSL override
-/// constants MODEL, CONVENTION and VIEWER) and the kinds of the lights (LIGHTS), so the
+/// constants MODEL, CONVENTION and VIEWER) and the kinds and number of the lights (LIGHTS,
+/// LIGHT_COUNT), so the
 /// shader's branches on them fold away (lavapipe runs both sides of a branch that varies).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 struct Specialization {
@@ -531,6 +533,8 @@ struct Specialization {
     front_faces_only: bool,
     /// LIGHTS: 0 when every light is directional, 1 when every light is a point light, 2 mixed.
     lights: u32,
+    /// LIGHT_COUNT: the number of lights (a loop bound fixed at build time; see lighting.wgsl).
+    light_count: u32,
 }
 
 /// The LIGHTS specialization of `scene`'s lights (see [`Specialization::lights`]).
@@ -573,6 +577,7 @@ fn build_pipeline(
         ("VIEWER", viewer),
         ("NORMALS_VIEW", normals_view),
         ("LIGHTS", f64::from(key.lights)),
+        ("LIGHT_COUNT", f64::from(key.light_count)),
     ];
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
