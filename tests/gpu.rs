@@ -13,7 +13,7 @@ use shading_explorer::render::cpu::{Frame, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
 use shading_explorer::render::gpu::compute::{Evaluator, eval_shader_source};
 use shading_explorer::render::gpu::layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject};
-use shading_explorer::render::gpu::{GpuContext, Offscreen, mesh_shader_source};
+use shading_explorer::render::gpu::{GpuContext, LightingSpecialization, Offscreen, mesh_shader_source};
 use shading_explorer::scene::{
     self, LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Shape, Tessellation,
 };
@@ -172,6 +172,11 @@ fn contract_cases(scene: &mut Scene) -> Vec<(Vec3, Vec3)> {
             direction: Some(Vec3::new(0.6, 0.0, 0.8)),
             ..LightSpec::default()
         },
+        // f(d) = 1/0: capped at MAX_ATTENUATION on both sides.
+        LightSpec {
+            attenuation: Vec3::ZERO,
+            ..LightSpec::point(Vec3::new(0.0, 0.0, 1.0))
+        },
     ];
     vec![
         (Vec3::ZERO, Vec3::Z),                                  // light on the point
@@ -183,6 +188,9 @@ fn contract_cases(scene: &mut Scene) -> Vec<(Vec3, Vec3)> {
     ]
 }
 
+/// The lighting shader against the core on 10,752 cases, each evaluated twice: with the model,
+/// convention, viewer and lights read at run time, and specialized for the scene as the mesh
+/// pipelines are (their branches folded away).
 #[test]
 fn compute_shader_matches_core_on_ten_thousand_cases() {
     let Some(context) = gpu(GpuContext::new) else { return };
@@ -200,12 +208,16 @@ fn compute_shader_matches_core_on_ten_thousand_cases() {
         if batch % 8 == 0 {
             cases.extend(contract_cases(&mut scene));
         }
-        let gpu = evaluator
+        let runtime = evaluator
             .evaluate(&context, &scene, &material, &cases)
             .expect("GPU evaluation");
+        let specialized = Evaluator::specialized(&context, &LightingSpecialization::of(&scene))
+            .evaluate(&context, &scene, &material, &cases)
+            .expect("GPU evaluation, specialized as the mesh pipelines are");
         let lights = scene.lights();
         let lighting = scene.lighting(&lights);
-        for ((p, n), g) in cases.iter().zip(&gpu) {
+        let both = cases.iter().zip(&runtime).chain(cases.iter().zip(&specialized));
+        for ((p, n), g) in both {
             let cpu = evaluate(&lighting, &material, *p, *n);
             assert!(g.is_finite(), "GPU NaN/inf at p {p} n {n}: {g}");
             let clamped = (clamp_color(*g) - cpu.color).abs().max_element();

@@ -42,9 +42,21 @@ pub enum ExactCase {
 }
 
 impl Evaluator {
-    /// Builds the pipeline on `context`'s device.
+    /// Builds the pipelines on `context`'s device with the shader's defaults: the model,
+    /// convention, viewer and lights read at run time.
     #[must_use]
     pub fn new(context: &GpuContext) -> Self {
+        Self::build(context, &[])
+    }
+
+    /// Builds the pipelines with the override constants a mesh pipeline for that scene uses,
+    /// so the folded branches are tested too.
+    #[must_use]
+    pub fn specialized(context: &GpuContext, specialization: &super::LightingSpecialization) -> Self {
+        Self::build(context, &specialization.constants())
+    }
+
+    fn build(context: &GpuContext, constants: &[(&str, f64)]) -> Self {
         let module = context.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("eval.wgsl"),
             source: wgpu::ShaderSource::Wgsl(eval_shader_source().into()),
@@ -57,7 +69,10 @@ impl Evaluator {
                     layout: None,
                     module: &module,
                     entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants,
+                        ..wgpu::PipelineCompilationOptions::default()
+                    },
                     cache: None,
                 })
         };

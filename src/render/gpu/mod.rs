@@ -431,7 +431,7 @@ impl MeshRenderer {
         }
         self.draws.clear();
         self.triangles = 0;
-        let lights = light_kinds(scene);
+        let lighting = LightingSpecialization::of(scene);
         for (index, object) in scene.objects.iter().enumerate() {
             if !object_in_view(scene, index, view) {
                 continue;
@@ -463,11 +463,9 @@ impl MeshRenderer {
             };
             let specialization = Specialization {
                 frequency: scene.shading,
-                flags: [frame.flags[0], frame.flags[1], frame.flags[3]],
+                lighting,
                 surface,
                 front_faces_only: object.shape.front_faces_only(),
-                lights,
-                light_count: scene.lights.len() as u32,
             };
             let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
             self.pipelines
@@ -519,36 +517,66 @@ enum Surface {
     ExactTeapot,
 }
 
-/// What a mesh pipeline is specialized for: the shading frequency and surface (which entry
-/// points), the model, convention and viewer flags of `GpuFrame` (the WGSL override
-/// constants MODEL, CONVENTION and VIEWER) and the kinds and number of the lights (LIGHTS,
-/// LIGHT_COUNT), so the
-/// shader's branches on them fold away (lavapipe runs both sides of a branch that varies).
+/// The override constants of `lighting.wgsl` a mesh pipeline for a scene is built with: the
+/// model, convention and viewer (the flags of `GpuFrame`), the lights' kinds (LIGHTS: 0 every
+/// light directional, 1 every light a point light, 2 mixed) and their number (LIGHT_COUNT, a
+/// loop bound fixed at build time; see lighting.wgsl). The branches on them fold away, where
+/// lavapipe would run both sides of a branch that varies. The compute shader builds the
+/// same ones for the parity tests, or keeps the defaults (read at run time).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-struct Specialization {
-    frequency: ShadingFrequency,
-    flags: [u32; 3],
-    surface: Surface,
-    /// Back faces culled ([`Shape::front_faces_only`]).
-    front_faces_only: bool,
-    /// LIGHTS: 0 when every light is directional, 1 when every light is a point light, 2 mixed.
+pub struct LightingSpecialization {
+    model: u32,
+    convention: u32,
+    viewer: u32,
     lights: u32,
-    /// LIGHT_COUNT: the number of lights (a loop bound fixed at build time; see lighting.wgsl).
     light_count: u32,
 }
 
-/// The LIGHTS specialization of `scene`'s lights (see [`Specialization::lights`]).
-fn light_kinds(scene: &Scene) -> u32 {
-    let points = scene
-        .lights
-        .iter()
-        .filter(|l| matches!(scene.light(l).kind, crate::shading::LightKind::Point(_)))
-        .count();
-    match points {
-        0 => 0,
-        p if p == scene.lights.len() => 1,
-        _ => 2,
+impl LightingSpecialization {
+    /// The specialization for `scene`.
+    #[must_use]
+    pub fn of(scene: &Scene) -> Self {
+        let flags = GpuFrame::new(scene, glam::Mat4::IDENTITY, scene.lights.len()).flags;
+        let points = scene
+            .lights
+            .iter()
+            .filter(|l| matches!(scene.light(l).kind, crate::shading::LightKind::Point(_)))
+            .count();
+        Self {
+            model: flags[0],
+            convention: flags[1],
+            viewer: flags[3],
+            lights: match points {
+                0 => 0,
+                p if p == scene.lights.len() => 1,
+                _ => 2,
+            },
+            light_count: scene.lights.len() as u32,
+        }
     }
+
+    /// The override constants by their WGSL names.
+    #[must_use]
+    pub fn constants(&self) -> [(&'static str, f64); 5] {
+        [
+            ("MODEL", f64::from(self.model)),
+            ("CONVENTION", f64::from(self.convention)),
+            ("VIEWER", f64::from(self.viewer)),
+            ("LIGHTS", f64::from(self.lights)),
+            ("LIGHT_COUNT", f64::from(self.light_count)),
+        ]
+    }
+}
+
+/// What a mesh pipeline is specialized for: the shading frequency and surface (which entry
+/// points), the lighting constants and whether back faces are culled.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+struct Specialization {
+    frequency: ShadingFrequency,
+    lighting: LightingSpecialization,
+    surface: Surface,
+    /// Back faces culled ([`Shape::front_faces_only`]).
+    front_faces_only: bool,
 }
 
 fn build_pipeline(
@@ -565,20 +593,13 @@ fn build_pipeline(
         (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_exact"),
         (_, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
     };
-    let [model, convention, viewer] = key.flags.map(f64::from);
     let normals_view = if key.frequency == ShadingFrequency::Normals {
         1.0
     } else {
         0.0
     };
-    let constants = [
-        ("MODEL", model),
-        ("CONVENTION", convention),
-        ("VIEWER", viewer),
-        ("NORMALS_VIEW", normals_view),
-        ("LIGHTS", f64::from(key.lights)),
-        ("LIGHT_COUNT", f64::from(key.light_count)),
-    ];
+    let mut constants = key.lighting.constants().to_vec();
+    constants.push(("NORMALS_VIEW", normals_view));
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..wgpu::PipelineCompilationOptions::default()
