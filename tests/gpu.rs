@@ -24,8 +24,45 @@ fn gpu<T>(make: impl FnOnce() -> Result<T, shading_explorer::render::gpu::GpuErr
     shading_explorer::render::gpu::or_skip(make())
 }
 
-/// Size and member offsets of a WGSL struct, from naga's reflection.
-fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
+/// A naga type as WGSL spells it, for the kinds the mirrors use (vectors, matrices, structs).
+fn wgsl_type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
+    let scalar = |s: &naga::Scalar| match (s.kind, s.width) {
+        (naga::ScalarKind::Float, 4) => "f32",
+        (naga::ScalarKind::Uint, 4) => "u32",
+        (naga::ScalarKind::Sint, 4) => "i32",
+        _ => "other scalar",
+    };
+    match &module.types[ty].inner {
+        naga::TypeInner::Vector { size, scalar: s } => format!("vec{}<{}>", *size as u8, scalar(s)),
+        naga::TypeInner::Matrix {
+            columns,
+            rows,
+            scalar: s,
+        } => {
+            format!("mat{}x{}<{}>", *columns as u8, *rows as u8, scalar(s))
+        }
+        naga::TypeInner::Struct { .. } => module.types[ty].name.clone().unwrap_or_default(),
+        other => format!("{other:?}"),
+    }
+}
+
+/// The WGSL type a field of a Rust mirror stands for (the bytemuck structs hold arrays).
+fn mirrored_type(field: &dyn std::any::Any) -> &'static str {
+    if field.is::<[f32; 4]>() {
+        "vec4<f32>"
+    } else if field.is::<[u32; 4]>() {
+        "vec4<u32>"
+    } else if field.is::<[[f32; 4]; 4]>() {
+        "mat4x4<f32>"
+    } else if field.is::<GpuMaterial>() {
+        "Material"
+    } else {
+        "a type no WGSL struct uses"
+    }
+}
+
+/// Size, and name, offset and type of each member, of a WGSL struct from naga's reflection.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32, String)>) {
     let (_, ty) = module
         .types
         .iter()
@@ -38,70 +75,167 @@ fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
         *span,
         members
             .iter()
-            .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+            .map(|m| {
+                (
+                    m.name.clone().unwrap_or_default(),
+                    m.offset,
+                    wgsl_type_name(module, m.ty),
+                )
+            })
             .collect(),
     )
 }
 
-/// A struct's name, Rust size, and Rust field offsets.
-type RustLayout<'a> = (&'a str, usize, Vec<(&'a str, usize)>);
+/// A struct's name, Rust size, and Rust field names, offsets and the WGSL types they mirror.
+type RustLayout<'a> = (&'a str, usize, Vec<(&'a str, usize, &'static str)>);
 
+/// The value of a module-scope WGSL constant, as f64.
+fn wgsl_constant(module: &naga::Module, name: &str) -> f64 {
+    let (_, constant) = module
+        .constants
+        .iter()
+        .find(|(_, c)| c.name.as_deref() == Some(name))
+        .unwrap_or_else(|| panic!("WGSL constant {name}"));
+    match module.global_expressions[constant.init] {
+        naga::Expression::Literal(naga::Literal::F32(v)) => f64::from(v),
+        naga::Expression::Literal(naga::Literal::U32(v)) => f64::from(v),
+        ref other => panic!("{name} is {other:?}"),
+    }
+}
+
+/// The Rust mirrors of the WGSL structs have the same size and the same members at the same
+/// offsets with the same types; both modules pass naga's validator; the constants both sides
+/// define agree.
 #[test]
 fn gpu_layout_matches_wgsl() {
     use std::mem::{offset_of, size_of};
     let module = naga::front::wgsl::parse_str(&mesh_shader_source()).expect("mesh shader parses");
-    naga::front::wgsl::parse_str(&eval_shader_source()).expect("eval shader parses");
+    let eval = naga::front::wgsl::parse_str(&eval_shader_source()).expect("eval shader parses");
+    for (what, m) in [("mesh", &module), ("eval", &eval)] {
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(m)
+            .unwrap_or_else(|e| panic!("{what} shader does not validate: {e:?}"));
+    }
+    let constants = [
+        ("MAX_ATTENUATION", f64::from(shading_explorer::shading::MAX_ATTENUATION)),
+        (
+            "DEGENERATE_RATIO",
+            f64::from(shading_explorer::geometry::DEGENERATE_RATIO),
+        ),
+        ("FRAGMENT_NEWTON_STEPS", f64::from(FRAGMENT_NEWTON_STEPS)),
+        ("FRAGMENT_NEWTON_TOLERANCE", f64::from(FRAGMENT_NEWTON_TOLERANCE)),
+        ("TEAPOT_OUTWARD", f64::from(TEAPOT_OUTWARD)),
+    ];
+    for (name, rust) in constants {
+        assert_eq!(wgsl_constant(&module, name), rust, "{name}");
+    }
+    let (light, material, frame, object): (GpuLight, GpuMaterial, GpuFrame, GpuObject) = bytemuck::Zeroable::zeroed();
     let cases: [RustLayout<'_>; 4] = [
         (
             "Light",
             size_of::<GpuLight>(),
             vec![
-                ("place", offset_of!(GpuLight, place)),
-                ("ambient", offset_of!(GpuLight, ambient)),
-                ("diffuse", offset_of!(GpuLight, diffuse)),
-                ("specular", offset_of!(GpuLight, specular)),
-                ("attenuation", offset_of!(GpuLight, attenuation)),
+                ("place", offset_of!(GpuLight, place), mirrored_type(&light.place)),
+                ("ambient", offset_of!(GpuLight, ambient), mirrored_type(&light.ambient)),
+                ("diffuse", offset_of!(GpuLight, diffuse), mirrored_type(&light.diffuse)),
+                (
+                    "specular",
+                    offset_of!(GpuLight, specular),
+                    mirrored_type(&light.specular),
+                ),
+                (
+                    "attenuation",
+                    offset_of!(GpuLight, attenuation),
+                    mirrored_type(&light.attenuation),
+                ),
             ],
         ),
         (
             "Material",
             size_of::<GpuMaterial>(),
             vec![
-                ("ambient", offset_of!(GpuMaterial, ambient)),
-                ("diffuse", offset_of!(GpuMaterial, diffuse)),
-                ("specular", offset_of!(GpuMaterial, specular)),
-                ("emission", offset_of!(GpuMaterial, emission)),
-                ("exponents", offset_of!(GpuMaterial, exponents)),
+                (
+                    "ambient",
+                    offset_of!(GpuMaterial, ambient),
+                    mirrored_type(&material.ambient),
+                ),
+                (
+                    "diffuse",
+                    offset_of!(GpuMaterial, diffuse),
+                    mirrored_type(&material.diffuse),
+                ),
+                (
+                    "specular",
+                    offset_of!(GpuMaterial, specular),
+                    mirrored_type(&material.specular),
+                ),
+                (
+                    "emission",
+                    offset_of!(GpuMaterial, emission),
+                    mirrored_type(&material.emission),
+                ),
+                (
+                    "exponents",
+                    offset_of!(GpuMaterial, exponents),
+                    mirrored_type(&material.exponents),
+                ),
             ],
         ),
         (
             "Frame",
             size_of::<GpuFrame>(),
             vec![
-                ("clip_from_world", offset_of!(GpuFrame, clip_from_world)),
-                ("viewer", offset_of!(GpuFrame, viewer)),
-                ("global_ambient", offset_of!(GpuFrame, global_ambient)),
-                ("flags", offset_of!(GpuFrame, flags)),
-                ("eye", offset_of!(GpuFrame, eye)),
-                ("forward", offset_of!(GpuFrame, forward)),
-                ("display", offset_of!(GpuFrame, display)),
+                (
+                    "clip_from_world",
+                    offset_of!(GpuFrame, clip_from_world),
+                    mirrored_type(&frame.clip_from_world),
+                ),
+                ("viewer", offset_of!(GpuFrame, viewer), mirrored_type(&frame.viewer)),
+                (
+                    "global_ambient",
+                    offset_of!(GpuFrame, global_ambient),
+                    mirrored_type(&frame.global_ambient),
+                ),
+                ("flags", offset_of!(GpuFrame, flags), mirrored_type(&frame.flags)),
+                ("eye", offset_of!(GpuFrame, eye), mirrored_type(&frame.eye)),
+                ("forward", offset_of!(GpuFrame, forward), mirrored_type(&frame.forward)),
+                ("display", offset_of!(GpuFrame, display), mirrored_type(&frame.display)),
             ],
         ),
         (
             "Object",
             size_of::<GpuObject>(),
             vec![
-                ("world_from_object", offset_of!(GpuObject, world_from_object)),
-                ("normal_matrix", offset_of!(GpuObject, normal_matrix)),
-                ("object_from_world", offset_of!(GpuObject, object_from_world)),
-                ("material", offset_of!(GpuObject, material)),
+                (
+                    "world_from_object",
+                    offset_of!(GpuObject, world_from_object),
+                    mirrored_type(&object.world_from_object),
+                ),
+                (
+                    "normal_matrix",
+                    offset_of!(GpuObject, normal_matrix),
+                    mirrored_type(&object.normal_matrix),
+                ),
+                (
+                    "object_from_world",
+                    offset_of!(GpuObject, object_from_world),
+                    mirrored_type(&object.object_from_world),
+                ),
+                (
+                    "material",
+                    offset_of!(GpuObject, material),
+                    mirrored_type(&object.material),
+                ),
             ],
         ),
     ];
     for (name, size, fields) in cases {
         let (span, members) = wgsl_layout(&module, name);
         assert_eq!(span as usize, size, "size of {name}");
-        let rust: Vec<(String, u32)> = fields.iter().map(|(n, o)| ((*n).to_owned(), *o as u32)).collect();
+        let rust: Vec<(String, u32, String)> = fields
+            .iter()
+            .map(|(n, o, t)| ((*n).to_owned(), *o as u32, (*t).to_owned()))
+            .collect();
         assert_eq!(members, rust, "members of {name}");
     }
 }

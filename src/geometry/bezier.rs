@@ -16,7 +16,7 @@ pub struct SurfaceDerivatives {
 }
 
 /// Below this ratio |∂p/∂u × ∂p/∂v| / max(|∂p/∂u|, |∂p/∂v|)², the cross product is treated as zero.
-const DEGENERATE_RATIO: f32 = 1e-5;
+pub const DEGENERATE_RATIO: f32 = 1e-5;
 
 /// Whether ∂p/∂u × ∂p/∂v vanishes at `d` (see [`DEGENERATE_RATIO`]): a collapsed edge, where
 /// the raw formula gives no direction and [`parametric_normal`] takes the limit normal.

@@ -12,7 +12,7 @@ mod teapot;
 mod teapot_data;
 mod transform;
 
-pub use bezier::{BicubicPatch, SurfaceDerivatives, parametric_normal, partials_degenerate};
+pub use bezier::{BicubicPatch, DEGENERATE_RATIO, SurfaceDerivatives, parametric_normal, partials_degenerate};
 pub use plane::{plane, plane_normal};
 pub use ray::{
     FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, SurfacePoint, exact_patch_point, exact_sphere_point, patch_point,
