@@ -448,3 +448,131 @@ pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::{Vec3, Vec4};
+
+    use super::{ClipVertex, clip_near, to_screen};
+    use crate::render::View;
+    use crate::scene::Scene;
+
+    /// A vertex at clip position `clip` carrying `position` as its attribute.
+    fn vertex(clip: Vec4, position: Vec3) -> ClipVertex {
+        ClipVertex {
+            clip,
+            position,
+            normal: Vec3::Z,
+            color: Vec3::ZERO,
+            surface: Vec3::ZERO,
+        }
+    }
+
+    /// The clip position (w = 1) of screen point (x, y) in a `size` × `size` view.
+    fn at_screen(x: f32, y: f32, size: f32) -> Vec4 {
+        Vec4::new(2.0 * x / size - 1.0, 1.0 - 2.0 * y / size, 0.5, 1.0)
+    }
+
+    #[test]
+    fn near_plane_clipping_keeps_what_is_in_front() {
+        let front = |z: f32| vertex(Vec4::new(0.0, 0.0, z, 1.0), Vec3::splat(z));
+        let all_in_front = [front(0.2), front(0.4), front(0.6)];
+        assert_eq!(clip_near(all_in_front).count(), 1, "a triangle in front stays whole");
+        let all_behind = [front(-0.2), front(-0.4), front(-0.6)];
+        assert_eq!(clip_near(all_behind).count(), 0, "a triangle behind is dropped");
+        // One corner behind: a quadrilateral in front, two triangles, cut where z = 0 with the
+        // attributes interpolated there (z = −0.5 to 0.5 is cut halfway).
+        let one_behind = [front(-0.5), front(0.5), front(0.5)];
+        let pieces: Vec<[ClipVertex; 3]> = clip_near(one_behind).collect();
+        assert_eq!(pieces.len(), 2);
+        for corner in pieces.iter().flatten() {
+            assert!(corner.clip.z >= 0.0, "{corner:?} behind the near plane");
+            if corner.clip.z == 0.0 {
+                assert!(corner.position.z.abs() < 1e-6, "the cut interpolates: {corner:?}");
+            }
+        }
+        // Two corners behind: one triangle.
+        assert_eq!(clip_near([front(-0.5), front(-0.5), front(0.5)]).count(), 1);
+    }
+
+    #[test]
+    fn shared_edges_give_every_pixel_to_exactly_one_triangle() {
+        let size = 16.0;
+        let view = View::new(&Scene::default(), 16, 16);
+        // A fan of eight triangles around (8.5, 8.5), corners and midpoints of a square on
+        // pixel centres, so that many centres lie exactly on the shared edges.
+        let ring = [
+            (2.5, 2.5),
+            (8.5, 2.5),
+            (14.5, 2.5),
+            (14.5, 8.5),
+            (14.5, 14.5),
+            (8.5, 14.5),
+            (2.5, 14.5),
+            (2.5, 8.5),
+        ];
+        let centre = vertex(at_screen(8.5, 8.5, size), Vec3::ZERO);
+        let mut covered = [[0u32; 16]; 16];
+        for k in 0..ring.len() {
+            let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+            let corners = [
+                centre,
+                vertex(at_screen(a.0, a.1, size), Vec3::ZERO),
+                vertex(at_screen(b.0, b.1, size), Vec3::ZERO),
+            ];
+            let triangle = to_screen(&corners, &view, 0, false).expect("on screen");
+            triangle.for_each_pixel(0..16, 16, |x, y, _| covered[y as usize][x as usize] += 1);
+        }
+        // The square's centres run from 2.5 to 14.5: the top-left rule keeps the centres on its
+        // top and left edges and drops those on its right and bottom ones, so exactly the
+        // 12 × 12 pixels from (2, 2) to (13, 13) are drawn, each once.
+        for (y, row) in covered.iter().enumerate() {
+            for (x, &count) in row.iter().enumerate() {
+                let expected = u32::from((2..=13).contains(&x) && (2..=13).contains(&y));
+                assert_eq!(count, expected, "pixel ({x}, {y}) drawn {count} times");
+            }
+        }
+    }
+
+    #[test]
+    fn back_faces_are_dropped_only_when_asked() {
+        let view = View::new(&Scene::default(), 16, 16);
+        // Counter-clockwise in normalized device coordinates (y up): the front, as on the GPU.
+        let front = [
+            vertex(Vec4::new(-0.5, -0.5, 0.5, 1.0), Vec3::ZERO),
+            vertex(Vec4::new(0.5, -0.5, 0.5, 1.0), Vec3::ZERO),
+            vertex(Vec4::new(0.0, 0.5, 0.5, 1.0), Vec3::ZERO),
+        ];
+        let back = [front[0], front[2], front[1]];
+        assert!(to_screen(&front, &view, 0, true).is_some(), "a front face is kept");
+        assert!(to_screen(&back, &view, 0, true).is_none(), "a back face is culled");
+        assert!(
+            to_screen(&back, &view, 0, false).is_some(),
+            "a back face of a two-sided shape is kept"
+        );
+    }
+
+    #[test]
+    fn attributes_are_interpolated_perspective_correctly() {
+        // Corners at depths w = 1, 3 and 6 carrying their own clip x, y and w: at every pixel
+        // the interpolated (x, y, w) must project to that pixel's centre, which affine
+        // interpolation on screen would miss.
+        let view = View::new(&Scene::default(), 32, 32);
+        let corner = |x: f32, y: f32, w: f32| vertex(Vec4::new(x * w, y * w, 0.5 * w, w), Vec3::new(x * w, y * w, w));
+        let corners = [corner(-0.9, -0.9, 1.0), corner(0.9, -0.8, 3.0), corner(0.0, 0.9, 6.0)];
+        let triangle = to_screen(&corners, &view, 0, false).expect("on screen");
+        let mut pixels = 0;
+        triangle.for_each_pixel(0..32, 32, |x, y, pixel| {
+            let a = pixel.interpolate(|s| s.position);
+            let ndc = (2.0 * (x as f32 + 0.5) / 32.0 - 1.0, 1.0 - 2.0 * (y as f32 + 0.5) / 32.0);
+            assert!(
+                (a.x / a.z - ndc.0).abs() < 1e-4 && (a.y / a.z - ndc.1).abs() < 1e-4,
+                "pixel ({x}, {y}): {a} projects to ({}, {}), not {ndc:?}",
+                a.x / a.z,
+                a.y / a.z
+            );
+            pixels += 1;
+        });
+        assert!(pixels > 200, "{pixels} pixels covered");
+    }
+}
