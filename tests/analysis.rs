@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use shading_explorer::analysis::chart::{LEVELS, Setup, configure, measure_scene, methods};
-use shading_explorer::analysis::compare::{Vary, cells, with_value};
+use shading_explorer::analysis::compare::{Vary, cells, render_grid, with_value};
 use shading_explorer::analysis::{ground_truth, measure};
 use shading_explorer::render::cpu::{SphereMode, render};
 use shading_explorer::scene::{self, Scene, Tessellation};
@@ -45,7 +45,10 @@ fn vary_errors_name_the_key() {
     let e = with_value(&scene, "objects[3].scale", "[1,1,1]").expect_err("no such object");
     assert!(e.contains("objects[3] does not exist"), "{e}");
     let e = with_value(&scene, "model", "gouraud").expect_err("bad variant");
-    assert!(e.contains("model") || e.contains("phong"), "{e}");
+    assert_eq!(
+        e,
+        "--vary model=gouraud: model: unknown variant `gouraud`, expected `phong` or `blinn`"
+    );
 }
 
 #[test]
@@ -69,6 +72,26 @@ fn grid_cells_run_columns_then_rows_with_captions() {
     );
     assert_eq!(cells[3].0.model, Model::Blinn);
     assert_eq!(cells[3].0.objects[0].material().shininess, 64.0);
+}
+
+/// A grid over its pixel budget is refused with the numbers before any cell is drawn.
+#[test]
+fn oversized_grids_are_refused_before_drawing() {
+    let scene = shipped("sphere.toml");
+    let varies: Vec<Vary> = vec!["objects[0].material.shininess=8,64,512".parse().expect("valid")];
+    let mut drawn = 0;
+    let e = render_grid(&scene, "sphere", &varies, (8000, 8000), |_, w, h| {
+        drawn += 1;
+        Ok(image::RgbaImage::new(w, h))
+    })
+    .expect_err("3 cells of 64 million pixels");
+    assert_eq!(drawn, 0, "no cell drawn");
+    assert!(e.contains("3 cells of 8000x8000 make 192000000 pixels"), "{e}");
+    let (grid, count) = render_grid(&scene, "sphere", &varies, (40, 30), |_, w, h| {
+        Ok(image::RgbaImage::new(w, h))
+    })
+    .expect("a small grid");
+    assert_eq!((count, grid.width()), (3, 120), "three cells side by side");
 }
 
 #[test]

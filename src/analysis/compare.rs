@@ -208,6 +208,42 @@ pub fn cells(scene: &Scene, varies: &[Vary]) -> Result<(usize, Vec<(Scene, Strin
     Ok((columns.values.len(), out))
 }
 
+/// Most pixels a comparison grid may hold (cells times cell size): 64 million, about 450 MB
+/// with the cells' own images.
+pub const MAX_GRID_PIXELS: u64 = 64 << 20;
+
+/// The captioned grid of `scene` (named `name` in the heading) under `varies`, each cell
+/// `size` and drawn by `render`, and the number of cells: what `compare` writes and the app's
+/// comparison window shows. Refused before anything is drawn when the grid is over
+/// [`MAX_GRID_PIXELS`] or a cell over the frame's triangle budget.
+pub fn render_grid(
+    scene: &Scene,
+    name: &str,
+    varies: &[Vary],
+    (w, h): (u32, u32),
+    mut render: impl FnMut(&Scene, u32, u32) -> Result<image::RgbaImage, String>,
+) -> Result<(image::RgbImage, usize), String> {
+    let (columns, cells) = cells(scene, varies)?;
+    let pixels = cells.len() as u64 * u64::from(w) * u64::from(h);
+    if pixels > MAX_GRID_PIXELS {
+        return Err(format!(
+            "{} cells of {w}x{h} make {pixels} pixels, over the grid's budget of {MAX_GRID_PIXELS}; \
+             use fewer values or a smaller size",
+            cells.len()
+        ));
+    }
+    for (cell, caption) in &cells {
+        crate::render::check_frame_budget(cell, w, h).map_err(|e| format!("cell \"{caption}\": {e}"))?;
+    }
+    let images = cells
+        .iter()
+        .map(|(cell, _)| render(cell, w, h))
+        .collect::<Result<Vec<_>, _>>()?;
+    let captions: Vec<String> = cells.into_iter().map(|(_, c)| c).collect();
+    let grid = grid_image(&images, &captions, columns, &heading(scene, name, varies))?;
+    Ok((grid, images.len()))
+}
+
 /// Height of the title line and of each caption, in pixels.
 const TITLE_HEIGHT: u32 = 30;
 const CAPTION_HEIGHT: u32 = 24;
@@ -257,7 +293,7 @@ pub fn grid_image(
 
 /// The heading for a grid of `scene` named `name` under `varies`.
 #[must_use]
-pub fn heading(scene: &Scene, name: &str, varies: &[Vary]) -> String {
+fn heading(scene: &Scene, name: &str, varies: &[Vary]) -> String {
     title(scene, name, varies)
 }
 

@@ -4,7 +4,7 @@
 use std::sync::mpsc;
 
 use crate::analysis::chart::{Point, Setup, measure_scene, pareto_front};
-use crate::analysis::compare::{Vary, cells, grid_image, heading};
+use crate::analysis::compare::{Vary, render_grid};
 use crate::render::gpu::{GpuContext, Offscreen};
 use crate::scene::{Scene, Shape};
 
@@ -124,14 +124,10 @@ impl CompareWindow {
             .filter(|l| !l.trim().is_empty())
             .map(str::parse)
             .collect::<Result<Vec<Vary>, _>>()?;
-        let (columns, cells) = cells(scene, &varies)?;
         let gpu = gpu.ok_or("no GPU renderer")?;
-        let images = cells
-            .iter()
-            .map(|(s, _)| gpu.render(s, w, h).map_err(|e| e.to_string()))
-            .collect::<Result<Vec<_>, _>>()?;
-        let captions: Vec<String> = cells.into_iter().map(|(_, c)| c).collect();
-        let grid = grid_image(&images, &captions, columns, &heading(scene, "current scene", &varies))?;
+        let (grid, _) = render_grid(scene, "current scene", &varies, (w, h), |cell, w, h| {
+            gpu.render(cell, w, h).map_err(|e| e.to_string())
+        })?;
         let size = [grid.width() as usize, grid.height() as usize];
         let rgba = image::DynamicImage::ImageRgb8(grid).to_rgba8();
         let texture = ctx.load_texture(
