@@ -59,50 +59,45 @@ fn toml_value(text: &str) -> toml::Value {
 
 /// `scene` with the field at `key` set to `value`, validated like a scene file.
 pub fn with_value(scene: &Scene, key: &str, value: &str) -> Result<Scene, String> {
+    use scene::PathStep;
     let mut root = toml::Value::try_from(scene).map_err(|e| e.to_string())?;
+    let steps = scene::field_path(key).map_err(|e| format!("{key}: {e}"))?;
+    let Some((last, walk)) = steps.split_last() else {
+        return Err(format!("{key}: no field named"));
+    };
     let mut node = &mut root;
-    let parts: Vec<&str> = key.split('.').collect();
-    for (n, part) in parts.iter().enumerate() {
-        let (name, index) = match part.split_once('[') {
-            Some((name, rest)) => {
-                let i: usize = rest
-                    .trim_end_matches(']')
-                    .parse()
-                    .map_err(|_| format!("{key}: bad index in \"{part}\""))?;
-                (name, Some(i))
+    let mut name = "";
+    for step in walk {
+        node = match *step {
+            PathStep::Key(key_part) => {
+                name = key_part;
+                let table = node
+                    .as_table_mut()
+                    .ok_or_else(|| format!("{key}: \"{key_part}\" is not inside a table"))?;
+                table
+                    .entry(key_part.to_owned())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
             }
-            None => (*part, None),
-        };
-        let table = node
-            .as_table_mut()
-            .ok_or_else(|| format!("{key}: \"{name}\" is not inside a table"))?;
-        let last = n + 1 == parts.len();
-        if last && index.is_some() {
-            return Err(not_a_value(key, table.get(name)));
-        }
-        if last {
-            if let Some(existing @ (toml::Value::Table(_) | toml::Value::Array(_))) = table.get(name)
-                && !existing.as_array().is_some_and(|a| a.iter().all(|v| !v.is_table()))
-            {
-                return Err(not_a_value(key, Some(existing)));
-            }
-            table.insert(name.to_owned(), toml_value(value));
-            break;
-        }
-        let child = table
-            .entry(name.to_owned())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-        node = match index {
-            Some(i) => {
-                let len = child.as_array().map_or(0, Vec::len);
-                child
-                    .as_array_mut()
+            PathStep::Index(i) => {
+                let len = node.as_array().map_or(0, Vec::len);
+                node.as_array_mut()
                     .and_then(|a| a.get_mut(i))
                     .ok_or_else(|| format!("{key}: {name}[{i}] does not exist (the scene has {len})"))?
             }
-            None => child,
         };
     }
+    let PathStep::Key(field) = *last else {
+        return Err(not_a_value(key, Some(node)));
+    };
+    let table = node
+        .as_table_mut()
+        .ok_or_else(|| format!("{key}: \"{field}\" is not inside a table"))?;
+    if let Some(existing @ (toml::Value::Table(_) | toml::Value::Array(_))) = table.get(field)
+        && !existing.as_array().is_some_and(|a| a.iter().all(|v| !v.is_table()))
+    {
+        return Err(not_a_value(key, Some(existing)));
+    }
+    table.insert(field.to_owned(), toml_value(value));
     let text = toml::to_string(&root).map_err(|e| e.to_string())?;
     // The TOML is ours, not the user's: name the field and the value, not a line in it.
     scene::parse(&text, "--vary").map_err(|e| {

@@ -172,41 +172,21 @@ fn line_column(text: &str, at: usize) -> (usize, usize) {
     (line, column)
 }
 
-/// One step of a field path.
-enum Step<'a> {
-    Key(&'a str),
-    Index(usize),
-}
-
-/// Splits `objects[1].material.shininess` into its steps.
-fn steps(path: &str) -> Vec<Step<'_>> {
-    let mut out = Vec::new();
-    for part in path.split('.') {
-        let (key, indices) = part.split_once('[').map_or((part, ""), |(k, rest)| (k, rest));
-        out.push(Step::Key(key));
-        for index in indices.split('[') {
-            if let Ok(i) = index.trim_end_matches(']').parse() {
-                out.push(Step::Index(i));
-            }
-        }
-    }
-    out
-}
-
-fn child<'t, 'i>(value: &'t DeValue<'i>, step: &Step<'_>) -> Option<&'t Spanned<DeValue<'i>>> {
+fn child<'t, 'i>(value: &'t DeValue<'i>, step: &PathStep<'_>) -> Option<&'t Spanned<DeValue<'i>>> {
     match (value, step) {
-        (DeValue::Table(table), Step::Key(key)) => {
+        (DeValue::Table(table), PathStep::Key(key)) => {
             table.iter().find(|(k, _)| k.get_ref().as_ref() == *key).map(|(_, v)| v)
         }
-        (DeValue::Array(array), Step::Index(i)) => array.get(*i),
+        (DeValue::Array(array), PathStep::Index(i)) => array.get(*i),
         _ => None,
     }
 }
 
 /// Span of the deepest part of `path` present in the file (a default-filled field has none).
 fn span_of(root: &DeTable<'_>, path: &str) -> Option<Range<usize>> {
-    let steps = steps(path);
-    let (Step::Key(first), rest) = steps.split_first()? else {
+    // The paths come from serde's errors, so they are well formed.
+    let steps = field_path(path).ok()?;
+    let (PathStep::Key(first), rest) = steps.split_first()? else {
         return None;
     };
     let mut node = root
@@ -244,4 +224,37 @@ fn path_below(value: &Spanned<DeValue<'_>>, at: usize) -> Option<String> {
         _ => None,
     };
     inner.or_else(|| value.span().contains(&at).then(String::new))
+}
+
+/// One step of a field path: a key of a table or an index into an array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathStep<'a> {
+    /// A table's key.
+    Key(&'a str),
+    /// An array's index.
+    Index(usize),
+}
+
+/// The steps of a field path as the error messages and `compare --vary` write it, e.g.
+/// `objects[1].material.shininess`; `Err` names the part that is not `name` or `name[i]...`.
+pub fn field_path(path: &str) -> Result<Vec<PathStep<'_>>, String> {
+    let mut out = Vec::new();
+    for part in path.split('.') {
+        let (key, indices) = part.split_once('[').unwrap_or((part, ""));
+        if key.is_empty() {
+            return Err(format!("empty name in \"{part}\""));
+        }
+        out.push(PathStep::Key(key));
+        if indices.is_empty() {
+            continue;
+        }
+        for index in indices.split('[') {
+            let i = index
+                .strip_suffix(']')
+                .and_then(|i| i.parse().ok())
+                .ok_or_else(|| format!("bad index in \"{part}\""))?;
+            out.push(PathStep::Index(i));
+        }
+    }
+    Ok(out)
 }

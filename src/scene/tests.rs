@@ -376,3 +376,19 @@ fn a_saved_scene_reads_like_a_shipped_one_and_loads_back() {
     });
     assert_eq!(parse(&scene.to_toml(), "round trip").expect("loads back"), scene);
 }
+
+#[test]
+fn field_paths_split_into_keys_and_indices() {
+    use PathStep::{Index, Key};
+    assert_eq!(
+        field_path("objects[1].material.shininess"),
+        Ok(vec![Key("objects"), Index(1), Key("material"), Key("shininess")])
+    );
+    assert_eq!(field_path("grid[2][3]"), Ok(vec![Key("grid"), Index(2), Index(3)]));
+    assert_eq!(
+        field_path("objects[x].scale"),
+        Err("bad index in \"objects[x]\"".to_owned())
+    );
+    assert_eq!(field_path("objects[1"), Err("bad index in \"objects[1\"".to_owned()));
+    assert_eq!(field_path("lights..position"), Err("empty name in \"\"".to_owned()));
+}
