@@ -896,4 +896,20 @@ fn controls_explain_themselves_with_the_lectures_formulas() {
         harness.run();
         harness.get_by_label_contains(formula);
     }
+    // Fields labelled together (a vector's three numbers) each say what they are and their range.
+    for (label, text) in [
+        ("scale", "unequal scales show why"),
+        ("f(d) = 1/(a + b d + c d²)", "the constant part"),
+    ] {
+        let first = harness.get_all_by_label(label).next().expect("a labelled field");
+        first.scroll_to_me();
+        harness.run();
+        harness
+            .get_all_by_label(label)
+            .next()
+            .expect("a labelled field")
+            .hover();
+        harness.run();
+        harness.get_by_label_contains(text);
+    }
 }

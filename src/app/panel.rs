@@ -433,21 +433,34 @@ fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
                 .speed(0.01)
                 .range(0.0..=scene::MAX_ATTENUATION_COEFFICIENT),
         )
-        .labelled_by(name);
+        .labelled_by(name)
+        .on_hover_text(format!(
+            "a: the constant part of the denominator, in [0, {}] (a = b = c = 0: f(d) is capped at {})",
+            scene::MAX_ATTENUATION_COEFFICIENT,
+            crate::shading::MAX_ATTENUATION
+        ));
         ui.add(
             egui::DragValue::new(&mut abc.y)
                 .prefix("b ")
                 .speed(0.005)
                 .range(0.0..=scene::MAX_ATTENUATION_COEFFICIENT),
         )
-        .labelled_by(name);
+        .labelled_by(name)
+        .on_hover_text(format!(
+            "b: the part that grows with the distance d to the light, in [0, {}]",
+            scene::MAX_ATTENUATION_COEFFICIENT
+        ));
         ui.add(
             egui::DragValue::new(&mut abc.z)
                 .prefix("c ")
                 .speed(0.002)
                 .range(0.0..=scene::MAX_ATTENUATION_COEFFICIENT),
         )
-        .labelled_by(name);
+        .labelled_by(name)
+        .on_hover_text(format!(
+            "c: the part that grows with d² (the inverse-square law), in [0, {}]",
+            scene::MAX_ATTENUATION_COEFFICIENT
+        ));
     });
     let d_max = (far * 1.5).max(1.0);
     let points: Vec<[f64; 2]> = (0..=64)
@@ -566,14 +579,22 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     );
     ui.horizontal(|ui| {
         let name = ui.label("scale");
-        for c in [&mut object.scale.x, &mut object.scale.y, &mut object.scale.z] {
+        for (c, axis) in [&mut object.scale.x, &mut object.scale.y, &mut object.scale.z]
+            .into_iter()
+            .zip(["x", "y", "z"])
+        {
             ui.add(
                 egui::DragValue::new(c)
                     .speed(0.01)
                     .range(scene::MIN_SCALE..=scene::MAX_SCALE)
                     .max_decimals(3),
             )
-            .labelled_by(name.id);
+            .labelled_by(name.id)
+            .on_hover_text(format!(
+                "S along {axis}, in [{}, {}]: unequal scales show why normals need the inverse transpose",
+                scene::MIN_SCALE,
+                scene::MAX_SCALE
+            ));
         }
     });
     vec3_ui(
@@ -609,7 +630,8 @@ pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::
     ui.horizontal(|ui| {
         let label = ui.label("light from n");
         ui.add(egui::Slider::new(&mut lobe.light_deg, 0.0..=89.0).suffix("°"))
-            .labelled_by(label.id);
+            .labelled_by(label.id)
+            .on_hover_text("the angle between l and n; the plot sweeps v through the plane of l and n");
     });
     let (alpha, beta) = (material.shininess, material.halfway_exponent);
     let best = lobe.best_beta(alpha);
@@ -667,7 +689,10 @@ fn tessellation_ui(ui: &mut egui::Ui, object: &mut ObjectSpec) {
                 !auto,
                 egui::Slider::new(&mut level, MIN_TESSELLATION..=MAX_TESSELLATION).logarithmic(true),
             )
-            .labelled_by(checkbox);
+            .labelled_by(checkbox)
+            .on_hover_text(format!(
+                "a fixed level in [{MIN_TESSELLATION}, {MAX_TESSELLATION}]: sphere bands, or quads along each side of a teapot patch"
+            ));
         object.tessellation = if auto && !slider.changed() {
             Tessellation::Auto
         } else {
@@ -769,7 +794,11 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
                 .max_decimals(2),
         );
         let label = ui.label("α");
-        drag.labelled_by(label.id);
+        drag.labelled_by(label.id).on_hover_text(format!(
+            "β = this ratio times α, in [{}, {}]",
+            scene::MIN_HALFWAY_RATIO,
+            scene::MAX_HALFWAY_RATIO
+        ));
     });
     if linked && ratio != ratio_before {
         material.halfway_exponent = ratio * material.shininess;
