@@ -913,3 +913,31 @@ fn controls_explain_themselves_with_the_lectures_formulas() {
         harness.get_by_label_contains(text);
     }
 }
+
+#[test]
+fn a_field_resets_to_the_loaded_files_value() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere.toml");
+    let file = shading_explorer::scene::load(&path).expect("shipped");
+    harness.state_mut().file_path = path.display().to_string();
+    harness.state_mut().load_file();
+    harness.run();
+    harness.state_mut().scene.objects[0].material.ambient = Some(glam::Vec3::splat(0.9));
+    harness.run();
+    harness.get_by_role_and_label(Role::Label, "k_a").scroll_to_me();
+    harness.run();
+    harness.get_by_role_and_label(Role::Label, "k_a").click_secondary();
+    harness.run();
+    harness.get_by_label_contains("Reset to sphere.toml's value").click();
+    harness.run();
+    let ambient = harness.state().scene.objects[0].material().ambient;
+    assert_eq!(ambient, file.objects[0].material().ambient);
+    assert_ne!(
+        ambient,
+        shading_explorer::scene::preset_material(shading_explorer::scene::DEFAULT_PRESET)
+            .expect("known")
+            .ambient,
+        "the file's value is not the preset's, so the test tells them apart"
+    );
+}

@@ -25,15 +25,21 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     ui.separator();
     studies_ui(app, ui);
     ui.separator();
-    model_ui(&mut app.scene, ui);
+    let clean = std::sync::Arc::clone(&app.clean.0);
+    let path = app.scene_file.clone();
+    let file = path.as_deref().map(|p| FileScene {
+        scene: &clean,
+        name: file_name(p),
+    });
+    model_ui(&mut app.scene, ui, file);
     ui.separator();
     // Collapsible, each remembering whether it was open (egui keeps it with the window state).
     egui::CollapsingHeader::new("Lights")
         .default_open(true)
-        .show(ui, |ui| lights_ui(app, ui));
+        .show(ui, |ui| lights_ui(app, ui, file));
     egui::CollapsingHeader::new("Objects")
         .default_open(true)
-        .show(ui, |ui| objects_ui(app, ui));
+        .show(ui, |ui| objects_ui(app, ui, file));
 }
 
 fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
@@ -154,11 +160,47 @@ fn swatch(ui: &mut egui::Ui, color: Vec3, tooltip: &str) {
     response.on_hover_text(tooltip);
 }
 
+/// The scene file the panel's fields can be reset to: the scene as last loaded or saved.
+#[derive(Clone, Copy)]
+struct FileScene<'a> {
+    scene: &'a Scene,
+    name: &'a str,
+}
+
+/// What a field resets to: its default, and the value in the scene file where it has one.
+#[derive(Clone, Copy)]
+struct Reset<'a> {
+    default: Vec3,
+    file: Option<(Vec3, &'a str)>,
+}
+
+impl<'a> Reset<'a> {
+    fn to(default: Vec3) -> Self {
+        Self { default, file: None }
+    }
+
+    /// Also to the value `pick` finds in `file`, if it finds one.
+    fn or_file(self, file: Option<FileScene<'a>>, pick: impl FnOnce(&Scene) -> Option<Vec3>) -> Self {
+        let file = file.and_then(|f| pick(f.scene).map(|v| (v, f.name)));
+        Self { file, ..self }
+    }
+}
+
+/// The short name of a scene file path, for menus.
+fn file_name(path: &str) -> &str {
+    std::path::Path::new(path)
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or(path)
+}
+
 /// R, G and B of `value` as three numbers in [0, `max`] (the validator's range), with a swatch;
-/// double-clicking the label, or its right-click menu, resets the value to `default`.
-fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, tooltip: &str, default: Vec3) {
+/// double-clicking the label resets the value to its default, and its right-click menu to the
+/// default or to the value in the scene file.
+fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, tooltip: &str, reset: Reset<'_>) {
     ui.horizontal(|ui| {
         let name = ui.add(egui::Label::new(label).sense(egui::Sense::click()));
+        let default = reset.default;
         let reset_text = format!("Reset to the default ({}, {}, {})", default.x, default.y, default.z);
         if name.double_clicked() {
             *value = default;
@@ -169,6 +211,13 @@ fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, toolt
                 if ui.button(&reset_text).clicked() {
                     *value = default;
                     ui.close();
+                }
+                if let Some((v, file)) = reset.file {
+                    let text = format!("Reset to {file}'s value ({}, {}, {})", v.x, v.y, v.z);
+                    if ui.button(text).clicked() {
+                        *value = v;
+                        ui.close();
+                    }
                 }
             });
         swatch(ui, *value / value.max_element().max(1.0), tooltip);
@@ -184,13 +233,13 @@ fn channels_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, max: f32, toolt
 }
 
 /// A coefficient k in [0, 1] per channel.
-fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str, default: Vec3) {
-    channels_ui(ui, label, value, 1.0, tooltip, default);
+fn rgb_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str, reset: Reset<'_>) {
+    channels_ui(ui, label, value, 1.0, tooltip, reset);
 }
 
 /// An intensity I: R, G and B in [0, MAX_INTENSITY], with a swatch of its hue.
-fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str, default: Vec3) {
-    channels_ui(ui, label, value, scene::MAX_INTENSITY, tooltip, default);
+fn intensity_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, tooltip: &str, reset: Reset<'_>) {
+    channels_ui(ui, label, value, scene::MAX_INTENSITY, tooltip, reset);
 }
 
 fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64, tooltip: &str) {
@@ -204,7 +253,7 @@ fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64, tooltip
     });
 }
 
-fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
+fn model_ui(scene: &mut Scene, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
     ui.horizontal(|ui| {
         ui.label("Model");
         ui.radio_value(&mut scene.model, Model::Phong, "Phong (v·r)^α")
@@ -240,14 +289,14 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
         "A (global ambient)",
         &mut scene.global_ambient,
         "A: the global ambient light, added as k_a A to every object",
-        scene::DEFAULT_GLOBAL_AMBIENT,
+        Reset::to(scene::DEFAULT_GLOBAL_AMBIENT).or_file(file, |f| Some(f.global_ambient)),
     );
     rgb_ui(
         ui,
         "background",
         &mut scene.background,
         "the colour where no object is",
-        scene::DEFAULT_BACKGROUND,
+        Reset::to(scene::DEFAULT_BACKGROUND).or_file(file, |f| Some(f.background)),
     );
     terms_ui(ui, &mut scene.terms);
     ui.horizontal(|ui| {
@@ -324,7 +373,7 @@ fn add_remove_ui<T>(
     *selected = (*selected).min(items.len().saturating_sub(1));
 }
 
-fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
     let scene = &mut app.scene;
     ui.horizontal(|ui| {
         ui.strong(format!("Lights ({})", scene.lights.len()));
@@ -346,7 +395,8 @@ fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         }
     });
     let distances = object_distances(scene);
-    let light = &mut scene.lights[app.selected_light];
+    let index = app.selected_light;
+    let light = &mut scene.lights[index];
     let mut directional = light.direction.is_some();
     ui.horizontal(|ui| {
         ui.radio_value(&mut directional, false, "point");
@@ -380,21 +430,21 @@ fn lights_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         "I_a",
         &mut light.ambient,
         "I_a: ambient intensity, lighting k_a I_a",
-        LightSpec::default().ambient,
+        Reset::to(LightSpec::default().ambient).or_file(file, |f| f.lights.get(index).map(|l| l.ambient)),
     );
     intensity_ui(
         ui,
         "I_d",
         &mut light.diffuse,
         "I_d: diffuse intensity, lighting k_d I_d max(l·n, 0)",
-        LightSpec::default().diffuse,
+        Reset::to(LightSpec::default().diffuse).or_file(file, |f| f.lights.get(index).map(|l| l.diffuse)),
     );
     intensity_ui(
         ui,
         "I_s",
         &mut light.specular,
         "I_s: specular intensity, lighting k_s I_s max(v·r, 0)^α",
-        LightSpec::default().specular,
+        Reset::to(LightSpec::default().specular).or_file(file, |f| f.lights.get(index).map(|l| l.specular)),
     );
     let mut switches = light.terms.unwrap_or_default();
     ui.horizontal(|ui| {
@@ -503,7 +553,7 @@ fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
         });
 }
 
-fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
     ui.horizontal_wrapped(|ui| {
         ui.strong("Objects");
         for (name, text) in LAYOUTS {
@@ -541,7 +591,8 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
                 ui.selectable_value(&mut app.selected_object, i, object_name(o, i));
             }
         });
-    let object = &mut scene.objects[app.selected_object];
+    let index = app.selected_object;
+    let object = &mut scene.objects[index];
     ui.horizontal(|ui| {
         ui.radio_value(&mut object.shape, Shape::Sphere, "sphere");
         ui.radio_value(&mut object.shape, Shape::Teapot, "teapot");
@@ -606,7 +657,16 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     );
     egui::CollapsingHeader::new("Material")
         .default_open(true)
-        .show(ui, |ui| material_ui(ui, &mut object.material));
+        .show(ui, |ui| {
+            let in_file = file
+                .and_then(|f| f.scene.objects.get(index))
+                .and_then(|o| o.material.resolve());
+            material_ui(
+                ui,
+                &mut object.material,
+                in_file.map(|m| (m, file.map_or("", |f| f.name))),
+            );
+        });
 }
 
 /// How the panel names normal `method` on `shape`.
@@ -701,7 +761,8 @@ fn tessellation_ui(ui: &mut egui::Ui, object: &mut ObjectSpec) {
     });
 }
 
-fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
+/// The material's preset and fields; `in_file` is the material in the scene file, to reset to.
+fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec, in_file: Option<(crate::shading::Material, &str)>) {
     let mut material = spec
         .resolve()
         .unwrap_or_else(|| scene::preset_material(scene::DEFAULT_PRESET).expect("the default preset exists"));
@@ -742,28 +803,40 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec) {
         "k_a",
         &mut material.ambient,
         "k_a: ambient reflection, in k_a I_a and k_a A",
-        preset.ambient,
+        Reset {
+            default: preset.ambient,
+            file: in_file.map(|(m, name)| (m.ambient, name)),
+        },
     );
     rgb_ui(
         ui,
         "k_d",
         &mut material.diffuse,
         "k_d: diffuse reflection, in k_d I_d max(l·n, 0)",
-        preset.diffuse,
+        Reset {
+            default: preset.diffuse,
+            file: in_file.map(|(m, name)| (m.diffuse, name)),
+        },
     );
     rgb_ui(
         ui,
         "k_s",
         &mut material.specular,
         "k_s: specular reflection, in k_s I_s max(v·r, 0)^α",
-        preset.specular,
+        Reset {
+            default: preset.specular,
+            file: in_file.map(|(m, name)| (m.specular, name)),
+        },
     );
     rgb_ui(
         ui,
         "emission",
         &mut material.emission,
         "e: light the surface gives off, added unlit",
-        preset.emission,
+        Reset {
+            default: preset.emission,
+            file: in_file.map(|(m, name)| (m.emission, name)),
+        },
     );
     ui.add(
         egui::Slider::new(&mut material.shininess, 0.0..=scene::MAX_EXPONENT)
