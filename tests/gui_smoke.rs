@@ -25,13 +25,23 @@ fn app_window_screenshot_shows_the_lit_objects() {
     let shot = dir.join("shot.png");
     let runtime = dir.join("xdg");
     std::fs::create_dir_all(&runtime).expect("runtime dir");
-    let out = Command::new(env!("CARGO_BIN_EXE_shading-explorer"))
-        .arg("--screenshot")
-        .arg(&shot)
-        .env("DISPLAY", &display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("XDG_RUNTIME_DIR", &runtime)
-        .env("HOME", &dir)
+    let app = |shot: &std::path::Path| {
+        let mut command = Command::new(env!("CARGO_BIN_EXE_shading-explorer"));
+        command
+            .arg("--screenshot")
+            .arg(shot)
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env("XDG_RUNTIME_DIR", &runtime)
+            .env("HOME", &dir);
+        command
+    };
+    let out = app(&shot).output();
+    // No adapter at all (Vulkan only, its driver missing): one clear line and status 1, no panic.
+    let without = dir.join("without.png");
+    let no_adapter = app(&without)
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_ICD_FILENAMES", dir.join("no-such-driver.json"))
         .output();
     xvfb.kill().ok();
     xvfb.wait().ok();
@@ -62,5 +72,15 @@ fn app_window_screenshot_shows_the_lit_objects() {
         at.1 < h / 2,
         "the highlight faces the light above the scene: at {at:?} in {w}x{h}"
     );
+    let no_adapter = no_adapter.expect("binary runs");
+    let stderr = String::from_utf8_lossy(&no_adapter.stderr);
+    assert_eq!(no_adapter.status.code(), Some(1), "without an adapter: {stderr}");
+    assert!(
+        stderr.starts_with("error: cannot open the window")
+            && stderr.contains("mesa-vulkan-drivers")
+            && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+    assert!(!without.exists(), "no screenshot without an adapter");
     std::fs::remove_dir_all(&dir).ok();
 }

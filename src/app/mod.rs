@@ -224,11 +224,18 @@ impl ExplorerApp {
                     None
                 }
             });
+        let unsupported = cc
+            .wgpu_render_state
+            .as_ref()
+            .and_then(|state| crate::render::gpu::unsupported(&state.device));
         let viewport = cc
             .wgpu_render_state
             .as_ref()
+            .filter(|_| unsupported.is_none())
             .map(|state| Viewport::new(state, &cc.egui_ctx, log));
-        if viewport.is_none() {
+        if let Some(why) = unsupported {
+            status = format!("the viewport cannot draw: {why}");
+        } else if viewport.is_none() {
             status = "no wgpu render state: the viewport cannot draw (is a GPU driver installed?)".to_owned();
         }
         let file_path = options
@@ -698,6 +705,25 @@ fn display_available() -> bool {
         .any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
 }
 
+/// eframe's wgpu setup, asking for everything the adapter can do: eframe's default asks a GL
+/// adapter (the fallback where Vulkan is missing) for WebGL 2's limits, which allow no storage
+/// buffers, so the viewport's renderer could not be built on it.
+fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
+    use eframe::egui_wgpu::{WgpuSetup, WgpuSetupCreateNew};
+    let setup = WgpuSetupCreateNew {
+        device_descriptor: std::sync::Arc::new(|adapter| wgpu::DeviceDescriptor {
+            label: Some("shading-explorer window device"),
+            required_limits: adapter.limits(),
+            ..wgpu::DeviceDescriptor::default()
+        }),
+        ..WgpuSetupCreateNew::without_display_handle()
+    };
+    eframe::egui_wgpu::WgpuConfiguration {
+        wgpu_setup: WgpuSetup::CreateNew(setup),
+        ..eframe::egui_wgpu::WgpuConfiguration::default()
+    }
+}
+
 /// Opens the window; returns an error (for one line on stderr) when there is no display.
 pub fn run(options: Options) -> anyhow::Result<()> {
     // A screenshot is a script's request: a scene that cannot be read fails it, rather than
@@ -719,6 +745,7 @@ pub fn run(options: Options) -> anyhow::Result<()> {
             .with_inner_size([1280.0, 800.0])
             .with_title("shading-explorer"),
         persist_window: !ephemeral,
+        wgpu_options: wgpu_options(),
         ..eframe::NativeOptions::default()
     };
     let failed = std::sync::Arc::clone(&options.screenshot_failed);

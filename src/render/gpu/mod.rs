@@ -82,6 +82,15 @@ pub enum GpuError {
     Readback(String),
 }
 
+/// Why `device` cannot run the mesh pipelines, if it cannot: they read the lights and the
+/// teapot's control points from two storage buffers in the vertex and fragment stages, which
+/// WebGL 2's limits (a GL device made with them) do not allow.
+#[must_use]
+pub fn unsupported(device: &wgpu::Device) -> Option<String> {
+    let limit = device.limits().max_storage_buffers_per_shader_stage;
+    (limit < 2).then(|| format!("the GPU device allows {limit} storage buffers per shader stage; the renderer needs 2"))
+}
+
 /// A headless device and queue, with the adapter's description.
 #[derive(Clone)]
 pub struct GpuContext {
