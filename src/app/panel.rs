@@ -536,15 +536,22 @@ fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
         .y_axis_label("f(d)")
         .show(ui, |plot| {
             plot.line(egui_plot::Line::new("f(d)", egui_plot::PlotPoints::from(points)));
-            for (name, d, f, anchor) in [
-                ("nearest", near, near_f, egui::Align2::RIGHT_TOP),
-                ("farthest", far, far_f, egui::Align2::LEFT_TOP),
-            ] {
+            // One label where the nearest and farthest objects coincide; otherwise one each,
+            // at two heights so that close marks do not run their labels together.
+            let marks: &[(&str, f32, f64, egui::Align2, f64)] = if far - near < 0.05 * d_max {
+                &[("objects", near, near_f, egui::Align2::LEFT_TOP, 0.98)]
+            } else {
+                &[
+                    ("nearest", near, near_f, egui::Align2::RIGHT_TOP, 0.98),
+                    ("farthest", far, far_f, egui::Align2::LEFT_TOP, 0.7),
+                ]
+            };
+            for &(name, d, f, anchor, height) in marks {
                 plot.vline(egui_plot::VLine::new(format!("{name} object"), f64::from(d)));
                 plot.text(
                     egui_plot::Text::new(
                         name,
-                        egui_plot::PlotPoint::new(f64::from(d), top * 0.98),
+                        egui_plot::PlotPoint::new(f64::from(d), top * height),
                         format!("{name}: f = {f:.2}"),
                     )
                     .anchor(anchor),
