@@ -3,11 +3,10 @@
 use std::path::PathBuf;
 
 use glam::Vec3;
-use serde_json::{Value, json};
 
 use super::{parse_vec3, scene_or_default};
 use crate::report::{Probe, to_text};
-use crate::shading::{Breakdown, Convention, LightTerms, Model, evaluate};
+use crate::shading::{Breakdown, Convention, Model, evaluate};
 
 /// Arguments of `eval`.
 #[derive(Debug, clap::Args)]
@@ -101,11 +100,13 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
     let lights = scene.lights();
     let breakdown = evaluate(&scene.lighting(&lights), &material, position, normal);
     Ok(if args.json {
-        let mut value = to_json(&breakdown);
-        value["object"] = json!(index);
-        value["position"] = array(position);
-        value["normal"] = array(normal);
-        value.to_string()
+        let json = EvalJson {
+            object: index,
+            position,
+            normal,
+            breakdown: &breakdown,
+        };
+        serde_json::to_string(&json)?
     } else {
         let probe = Probe {
             position,
@@ -140,42 +141,14 @@ fn picked(scene: &crate::scene::Scene, (w, h): (u32, u32), x: f32, y: f32) -> an
         .ok_or_else(|| anyhow::anyhow!("--pixel {x},{y}: no surface there (background) in the {w}x{h} image"))
 }
 
-/// An f32 as JSON with its own shortest digits (0.04945, not 0.04945000261068344).
-fn number(x: f32) -> Value {
-    x.to_string()
-        .parse::<f64>()
-        .ok()
-        .and_then(serde_json::Number::from_f64)
-        .map_or(Value::Null, Value::Number)
-}
-
-fn maybe_number(x: Option<f32>) -> Value {
-    x.map_or(Value::Null, number)
-}
-
-fn array(v: Vec3) -> Value {
-    Value::Array(v.to_array().map(number).to_vec())
-}
-
-fn optional(v: Option<Vec3>) -> Value {
-    v.map_or(Value::Null, array)
-}
-
-fn light_json(t: &LightTerms) -> Value {
-    json!({
-        "l": optional(t.l), "v": optional(t.v), "n": optional(t.n), "r": optional(t.r), "h": optional(t.h),
-        "distance": maybe_number(t.distance), "attenuation": number(t.attenuation),
-        "n_dot_l": maybe_number(t.n_dot_l), "v_dot_r": maybe_number(t.v_dot_r), "n_dot_h": maybe_number(t.n_dot_h),
-        "ambient": array(t.ambient), "diffuse": array(t.diffuse), "specular": array(t.specular),
-    })
-}
-
-/// The breakdown as the JSON object `eval --json` prints.
-#[must_use]
-pub fn to_json(b: &Breakdown) -> Value {
-    json!({
-        "color": array(b.color), "unclamped": array(b.unclamped),
-        "ambient": array(b.ambient), "diffuse": array(b.diffuse), "specular": array(b.specular),
-        "lights": b.lights.iter().map(light_json).collect::<Vec<_>>(),
-    })
+/// What `eval --json` prints: the point and object, and every term of the breakdown. serde_json
+/// writes each f32 with its own shortest digits (0.04945, not 0.04945000261068344), vectors as
+/// [x, y, z] and undefined vectors and dot products as null.
+#[derive(serde::Serialize)]
+struct EvalJson<'a> {
+    object: usize,
+    position: Vec3,
+    normal: Vec3,
+    #[serde(flatten)]
+    breakdown: &'a Breakdown,
 }

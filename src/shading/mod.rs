@@ -115,7 +115,7 @@ pub struct Lighting<'a> {
 }
 
 /// One light's share of the colour at a point, with every quantity the lecture names.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct LightTerms {
     /// l, unit vector toward the light; `None` when the light sits on the point.
     pub l: Option<Vec3>,
@@ -154,7 +154,7 @@ impl LightTerms {
 }
 
 /// The full evaluation at one point: totals per term, the colour and every light's terms.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Breakdown {
     /// Emission + k_a·A + Σ per-light ambient.
     pub ambient: Vec3,
