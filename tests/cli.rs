@@ -211,7 +211,8 @@ fn render_exact_sphere_matches_the_core_pixel_by_pixel() {
     assert_eq!(image.dimensions(), (96, 64));
     let view = View::new(&scene, 96, 64);
     let mut checked = 0;
-    for (x, y) in [(48, 32), (40, 20), (60, 40), (30, 32), (55, 12), (5, 5)] {
+    let every_pixel = (0..64).flat_map(|y| (0..96).map(move |x| (x, y)));
+    for (x, y) in every_pixel {
         let expected = core_color_on_unit_sphere(&scene, &view, x, y);
         let actual = image.get_pixel(x, y).0;
         match expected {
@@ -231,7 +232,7 @@ fn render_exact_sphere_matches_the_core_pixel_by_pixel() {
             ),
         }
     }
-    assert!(checked >= 5);
+    assert!(checked > 1000, "the sphere covers {checked} pixels");
     std::fs::remove_dir_all(dir).ok();
 }
 
