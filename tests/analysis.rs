@@ -7,6 +7,7 @@ use glam::Vec3;
 use shading_explorer::analysis::chart::{LEVELS, Setup, configure, measure_scene, methods};
 use shading_explorer::analysis::compare::{Vary, cells, render_grid, with_value};
 use shading_explorer::analysis::{ground_truth, measure};
+use shading_explorer::geometry::NormalMethod;
 use shading_explorer::render::cpu::{SphereMode, render};
 use shading_explorer::scene::{self, Scene, Tessellation};
 use shading_explorer::shading::Model;
@@ -180,24 +181,38 @@ fn teapot_ground_truth_is_what_fine_tessellation_converges_to() {
 
 #[test]
 fn auto_level_meets_its_error_bound_on_shipped_scenes() {
-    // The rule aims at 0.7 of a step RMS (src/render/mod.rs). Measured: sphere 0.62, teapot
-    // 0.37. The plate's small teapots (31 px body radius at 500x600) measure 2.14: near their
+    // Interior RMS of the auto level, in steps. Exact normals shade the surface itself: within
+    // 0.1 everywhere (measured 0, 0.059, 0.013). Interpolated normals: the rule aims at 0.7
+    // (render::tessellation_level; measured sphere 0.61, teapot 0.37). The plate's small
+    // teapots (31 px body radius at 500x600) measure 2.12 with interpolated normals: near their
     // silhouettes the colour changes by several steps per pixel, so the chords' sub-pixel
-    // offset shows; uniform level 16 gives 0.63. A known gap, bounded so it cannot grow.
-    for (name, bound) in [
-        ("sphere.toml", 1.0),
-        ("teapot.toml", 1.0),
-        ("redbook-teapots.toml", 3.0),
+    // offset shows (uniform level 16 gives 0.63). A known gap, bounded at what it measures.
+    for (name, exact_bound, interpolated_bound) in [
+        ("sphere.toml", 0.1, 0.7),
+        ("teapot.toml", 0.1, 0.7),
+        ("redbook-teapots.toml", 0.1, 2.2),
     ] {
-        let scene = shipped(name);
-        let (w, h) = if name.starts_with("redbook") {
-            (500, 600)
-        } else {
-            (320, 240)
-        };
-        let truth = ground_truth(&scene, w, h);
-        let error = measure(&render(&scene, w, h, SphereMode::Tessellated), &truth);
-        assert!(error.rmse <= bound, "{name}: auto RMSE {} > {bound} steps", error.rmse);
+        for (normals, bound) in [
+            (NormalMethod::Exact, exact_bound),
+            (NormalMethod::Gradient, interpolated_bound),
+        ] {
+            let mut scene = shipped(name);
+            for object in &mut scene.objects {
+                object.normals = normals;
+            }
+            let (w, h) = if name.starts_with("redbook") {
+                (500, 600)
+            } else {
+                (320, 240)
+            };
+            let truth = ground_truth(&scene, w, h);
+            let error = measure(&render(&scene, w, h, SphereMode::Tessellated), &truth);
+            assert!(
+                error.rmse <= bound,
+                "{name}, {normals:?} normals: auto RMSE {} > {bound} steps",
+                error.rmse
+            );
+        }
     }
 }
 
