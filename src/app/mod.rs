@@ -626,6 +626,10 @@ impl ExplorerApp {
 }
 
 impl eframe::App for ExplorerApp {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.frames += 1;
         let ctx = ui.ctx().clone();
@@ -646,7 +650,10 @@ impl eframe::App for ExplorerApp {
                         .show(ui, |ui| panel::parameters_ui(self, ui));
                 });
         }
-        egui::CentralPanel::default().show(ui, |ui| {
+        // No fill under the view: the picture covers it and the window's clear colour is the
+        // panel colour, so lavapipe does not shade those pixels twice.
+        let frame = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+        egui::CentralPanel::default().frame(frame).show(ui, |ui| {
             if *self.drawn != self.scene {
                 self.drawn = Arc::new(self.scene.clone());
             }
