@@ -7,6 +7,7 @@ mod editing;
 mod hedgehog;
 mod inspector;
 mod panel;
+mod picture;
 mod saved;
 mod studies;
 mod viewport;

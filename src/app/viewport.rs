@@ -68,7 +68,8 @@ pub struct Viewport {
     context: GpuContext,
     draft: Drawer,
     full: Drawer,
-    texture: Option<egui::TextureHandle>,
+    /// The picture on show (drawn by [`super::picture::PictureCallback`]).
+    picture: Option<Arc<egui::ColorImage>>,
     shown: Option<Shown>,
     /// The last request to each drawer: the scene, the viewport size it was for, and its sequence.
     asked_draft: Option<(Arc<Scene>, [u32; 2], f32)>,
@@ -121,13 +122,14 @@ impl Viewport {
             adapter: render_state.adapter.get_info(),
         };
         let own_device = || GpuContext::new().unwrap_or_else(|_| context.clone());
+        super::picture::PictureResources::install(render_state);
         Self {
             offscreen: Offscreen::with_samples(context.clone(), 4),
             single_sample: None,
             draft: Drawer::spawn("viewport draft", own_device(), repaint.clone()),
             full: Drawer::spawn("viewport full", own_device(), repaint.clone()),
             context,
-            texture: None,
+            picture: None,
             shown: None,
             asked_draft: None,
             asked_full: None,
@@ -289,9 +291,13 @@ impl Viewport {
         if let Some((file, start)) = &mut self.log {
             writeln!(file, "{:.4} Ui", start.elapsed().as_secs_f64()).ok();
         }
-        if let Some(texture) = &self.texture {
-            let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            ui.painter().image(texture.id(), rect, uv, egui::Color32::WHITE);
+        if let Some(picture) = &self.picture {
+            ui.painter().add(eframe::egui_wgpu::Callback::new_paint_callback(
+                rect,
+                super::picture::PictureCallback {
+                    picture: Arc::clone(picture),
+                },
+            ));
         }
         self.light_markers(ui, drawn, rect);
     }
@@ -395,7 +401,7 @@ impl Viewport {
             self.last_seen = Some((Arc::clone(scene), size));
         }
         for drawn in [self.draft.take(), self.full.take()].into_iter().flatten() {
-            self.receive(ctx, drawn, now);
+            self.receive(drawn, now);
         }
         while self.updates.front().is_some_and(|t| now - *t > Duration::from_secs(1)) {
             self.updates.pop_front();
@@ -446,7 +452,7 @@ impl Viewport {
 
     /// Puts a finished picture on show unless a newer one, or the full picture of the same
     /// scene, already is; adapts the draft scale.
-    fn receive(&mut self, ctx: &egui::Context, drawn: Drawn, now: Instant) {
+    fn receive(&mut self, drawn: Drawn, now: Instant) {
         let quality = drawn.request.quality;
         if quality == Quality::Draft {
             let scale = self.draft_scale * (DRAFT_BUDGET_MS / drawn.ms.max(1e-3)).sqrt() as f32;
@@ -483,10 +489,7 @@ impl Viewport {
         if quality == Quality::Full {
             self.last_full = Some((Arc::clone(&drawn.request.scene), Arc::clone(&image)));
         }
-        match &mut self.texture {
-            Some(texture) => texture.set(image, egui::TextureOptions::LINEAR),
-            None => self.texture = Some(ctx.load_texture("viewport", image, egui::TextureOptions::LINEAR)),
-        }
+        self.picture = Some(image);
         self.frame_ms = drawn.ms;
         self.triangles = drawn.triangles;
         self.updates.push_back(now);
