@@ -2,14 +2,15 @@
 //! Skips without Xvfb unless SHADING_EXPLORER_REQUIRE_GPU=1 (CI installs it).
 
 use std::process::{Command, Stdio};
-use std::time::Duration;
 
 #[test]
 fn app_window_screenshot_shows_the_lit_objects() {
-    let display = format!(":{}", 90 + std::process::id() % 9);
+    // Xvfb picks a free display and writes its number to stdout once it accepts clients (a
+    // display chosen from our pid could meet a lock left by another server, and a fixed wait
+    // was too short on a loaded machine).
     let xvfb = Command::new("Xvfb")
-        .args([display.as_str(), "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
-        .stdout(Stdio::null())
+        .args(["-displayfd", "1", "-screen", "0", "1280x800x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn();
     let mut xvfb = match xvfb {
@@ -19,7 +20,11 @@ fn app_window_screenshot_shows_the_lit_objects() {
         }
         Err(e) => return eprintln!("skipping GUI smoke test: no Xvfb ({e})"),
     };
-    std::thread::sleep(Duration::from_millis(800));
+    let mut number = String::new();
+    let stdout = xvfb.stdout.take().expect("Xvfb's stdout is piped");
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(stdout), &mut number).expect("Xvfb's display number");
+    assert!(!number.trim().is_empty(), "Xvfb exited before it took a display");
+    let display = format!(":{}", number.trim());
     let dir = std::env::temp_dir().join(format!("shading-explorer-gui-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let shot = dir.join("shot.png");
@@ -43,7 +48,8 @@ fn app_window_screenshot_shows_the_lit_objects() {
         .env("WGPU_BACKEND", "vulkan")
         .env("VK_ICD_FILENAMES", dir.join("no-such-driver.json"))
         .output();
-    xvfb.kill().ok();
+    // SIGTERM, so that Xvfb removes its lock and socket (kill() is SIGKILL).
+    Command::new("kill").arg(xvfb.id().to_string()).status().ok();
     xvfb.wait().ok();
     let out = out.expect("binary runs");
     assert!(
