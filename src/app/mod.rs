@@ -641,8 +641,12 @@ impl eframe::App for ExplorerApp {
             self.file_path = path.display().to_string();
             self.load_file();
         }
+        // Neither panel is filled: the window's clear colour is the panel colour already, and
+        // lavapipe would shade those pixels again (the view's panel under the picture, too).
+        let unfilled = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
         if self.panel_shown && !self.presentation {
             egui::Panel::left("parameters")
+                .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
                 .resizable(true)
                 .default_size(330.0)
                 .show(ui, |ui| {
@@ -651,25 +655,24 @@ impl eframe::App for ExplorerApp {
                         .show(ui, |ui| panel::parameters_ui(self, ui));
                 });
         }
-        // No fill under the view: the picture covers it and the window's clear colour is the
-        // panel colour, so lavapipe does not shade those pixels twice.
-        let frame = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
-        egui::CentralPanel::default().frame(frame).show(ui, |ui| {
-            if *self.drawn != self.scene {
-                self.drawn = Arc::new(self.scene.clone());
-            }
-            self.history.feed(ui.input(|i| i.time), &self.drawn);
-            match self.viewport.as_mut() {
-                Some(viewport) => {
-                    self.ab.controls(ui, &mut self.scene);
-                    viewport.ui(ui, &mut self.scene, &self.drawn, &self.home_camera);
-                    self.ab.ui(ui, viewport, &self.drawn);
+        egui::CentralPanel::default()
+            .frame(unfilled(egui::Frame::central_panel(ui.style())))
+            .show(ui, |ui| {
+                if *self.drawn != self.scene {
+                    self.drawn = Arc::new(self.scene.clone());
                 }
-                None => {
-                    ui.centered_and_justified(|ui| ui.label(&self.status));
+                self.history.feed(ui.input(|i| i.time), &self.drawn);
+                match self.viewport.as_mut() {
+                    Some(viewport) => {
+                        self.ab.controls(ui, &mut self.scene);
+                        viewport.ui(ui, &mut self.scene, &self.drawn, &self.home_camera);
+                        self.ab.ui(ui, viewport, &self.drawn);
+                    }
+                    None => {
+                        ui.centered_and_justified(|ui| ui.label(&self.status));
+                    }
                 }
-            }
-        });
+            });
         self.editing_windows(&ctx);
         self.inspector_ui(&ctx);
         self.vectors_overlay(&ctx);
