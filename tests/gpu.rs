@@ -558,8 +558,9 @@ fn gpu_renders_match_cpu_renders() {
     }
 }
 
-/// The mesh pipelines specialized for directional lights only, point lights only and a mix
-/// (the LIGHTS override) draw what the CPU draws, on the exact teapot and sphere.
+/// The mesh pipelines specialized for no lights, directional lights only, point lights only, a
+/// mix and the most a scene may have (the LIGHTS and LIGHT_COUNT overrides) draw what the CPU
+/// draws, on the teapot and the sphere, per fragment on the exact surface and per vertex.
 #[test]
 fn light_kind_specializations_match_cpu_renders() {
     let Some(mut gpu) = gpu(Offscreen::new) else { return };
@@ -569,14 +570,31 @@ fn light_kind_specializations_match_cpu_renders() {
         ..LightSpec::default()
     };
     let point = with_conventions(Scene::default(), false).lights[0];
-    let mixes = [vec![directional], vec![point], vec![point, directional]];
-    for shape in [Shape::Teapot, Shape::Sphere] {
+    let sixteen: Vec<LightSpec> = (0..16)
+        .map(|k| {
+            let mut light = if k % 2 == 0 { point } else { directional };
+            light.diffuse = Vec3::splat(0.06);
+            light.specular = Vec3::splat(0.05);
+            light
+        })
+        .collect();
+    let mixes = [
+        vec![],
+        vec![directional],
+        vec![point],
+        vec![point, directional],
+        sixteen,
+    ];
+    let shaded = [Shape::Teapot, Shape::Sphere]
+        .into_iter()
+        .flat_map(|shape| [ShadingFrequency::Fragment, ShadingFrequency::Vertex].map(|f| (shape, f)));
+    for (shape, frequency) in shaded {
         for lights in &mixes {
-            let mut scene = one_object_scene(shape, Model::Blinn, ShadingFrequency::Fragment);
+            let mut scene = one_object_scene(shape, Model::Blinn, frequency);
             scene.lights.clone_from(lights);
             let cpu = cpu_render(&scene, 160, 120, SphereMode::Tessellated);
             let what = format!(
-                "{shape:?} with {} lights ({} directional)",
+                "{shape:?} {frequency:?} with {} lights ({} directional)",
                 lights.len(),
                 lights.iter().filter(|l| l.direction.is_some()).count()
             );
