@@ -252,6 +252,35 @@ fn the_specular_lobe_window_shows_both_models_and_the_best_beta() {
     harness.run();
     // The default scene's gold: α = 51.2, β following it at the default ratio 4.
     harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β for this light");
+    settle(&mut harness);
+    keep_screenshot(&harness.render().expect("the harness renders"), "app-lobe.png");
+}
+
+/// The normals view shows each pixel's world normal as (n + 1)/2: on the default scene's sphere
+/// the pixel facing the eye (n ≈ +z) is blueish-violet, brighter in blue than in red or green.
+#[test]
+fn the_normals_view_colours_pixels_by_their_normal() {
+    let Some(mut harness) = harness() else { return };
+    harness.state_mut().scene.shading = shading_explorer::scene::ShadingFrequency::Normals;
+    settle(&mut harness);
+    let image = harness.render().expect("the harness renders");
+    keep_screenshot(&image, "app-normals.png");
+    let app = harness.state();
+    let viewport = app.viewport.as_ref().expect("viewport");
+    assert_eq!(app.scene.objects[0].shape, shading_explorer::scene::Shape::Sphere);
+    let centre = app.scene.objects[0].translate;
+    let at = viewport
+        .screen_position(centre)
+        .expect("the sphere is in front of the eye");
+    let towards_eye = (app.scene.camera.eye - centre).normalize();
+    let p = image.get_pixel(at.x as u32, at.y as u32).0;
+    let expected = (towards_eye + glam::Vec3::ONE) * 0.5 * 255.0;
+    for k in 0..3 {
+        assert!(
+            (f32::from(p[k]) - expected[k]).abs() < 40.0,
+            "pixel {p:?} at the sphere's centre, expected about {expected}"
+        );
+    }
 }
 
 #[test]
