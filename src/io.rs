@@ -85,7 +85,9 @@ pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
         builder.permissions(std::fs::Permissions::from_mode(mode));
     }
     let mut file = builder.tempfile_in(directory)?;
-    file.write_all(bytes)?;
+    // On the file itself: tempfile's own writer names its temporary path in the error, which
+    // means nothing to the user (the error names the destination).
+    file.as_file_mut().write_all(bytes)?;
     file.as_file().sync_all()?;
     Ok(Staged {
         target: Target::Regular(file, target),

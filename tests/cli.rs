@@ -720,3 +720,66 @@ fn bench_accuracy_reports_the_error_beside_the_peers_method() {
     let peer = number_after(&text, "(the peer's method): interior RMS ");
     assert!(own < 1.0 && peer > 4.0 * own, "own {own}, peer's method {peer}: {text}");
 }
+
+/// A tiny tmpfs mounted for one test, unmounted when dropped (needs root; `None` otherwise).
+struct TinyDisk(PathBuf);
+
+impl TinyDisk {
+    fn mount(name: &str, size: &str) -> Option<Self> {
+        let dir = scratch(name);
+        let mounted = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(&dir)
+            .output()
+            .is_ok_and(|o| o.status.success());
+        mounted.then_some(Self(dir))
+    }
+}
+
+impl Drop for TinyDisk {
+    fn drop(&mut self) {
+        Command::new("umount").arg(&self.0).status().ok();
+        std::fs::remove_dir_all(&self.0).ok();
+    }
+}
+
+/// On a disk that fills up while the PNG is written, `render` fails with one line naming the
+/// file, the picture already there is kept as it was, and no temporary file is left behind.
+#[test]
+fn a_full_disk_keeps_the_old_file_and_leaves_no_temporary() {
+    let Some(disk) = TinyDisk::mount("full-disk", "256k") else {
+        return eprintln!("skipping: cannot mount a tmpfs here (needs root)");
+    };
+    let out_png = disk.0.join("plate.png");
+    std::fs::write(&out_png, b"the picture saved before").expect("room for a small file");
+    let filler = vec![7u8; 200 * 1024];
+    std::fs::write(disk.0.join("filler"), &filler).expect("room for the filler");
+    let output = binary()
+        .args([
+            "render",
+            "scenes/redbook-teapots.toml",
+            "--backend",
+            "cpu",
+            "--size",
+            "500x600",
+            "-o",
+        ])
+        .arg(&out_png)
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.lines().count() == 1
+            && stderr.contains("plate.png: No space left on device")
+            && !stderr.contains(".tmp"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read(&out_png).expect("kept"), b"the picture saved before");
+    let mut names: Vec<String> = std::fs::read_dir(&disk.0)
+        .expect("listable")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["filler", "plate.png"], "no temporary file left");
+}
