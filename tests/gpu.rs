@@ -240,7 +240,9 @@ fn gpu_layout_matches_wgsl() {
     }
 }
 
-/// A small deterministic generator (xorshift) so the cases are the same on every run.
+/// A small deterministic generator (xorshift) so the cases are the same on every run. Kept by
+/// hand: ten lines, and the cases are plain loops, not proptest strategies (they run on the GPU
+/// in batches, where shrinking would not help).
 struct Rng(u64);
 
 impl Rng {
