@@ -6,7 +6,7 @@ use std::path::Path;
 use glam::Vec3;
 use shading_explorer::analysis::{ground_truth, measure};
 use shading_explorer::geometry::NormalMethod;
-use shading_explorer::render::cpu::{Frame, SphereMode, render};
+use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render};
 use shading_explorer::render::gpu::Offscreen;
 use shading_explorer::render::to_rgba8;
 use shading_explorer::scene::{self, NormalMatrix, Scene, ShadingFrequency};
@@ -21,7 +21,7 @@ fn gallery(name: &str) -> Scene {
     scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn cpu(scene: &Scene) -> Frame {
+fn cpu(scene: &Scene) -> FrameBuffer {
     render(scene, SIZE.0, SIZE.1, SphereMode::Tessellated)
 }
 
@@ -87,7 +87,7 @@ fn every_case_renders_the_same_on_gpu_and_cpu() {
     }
 }
 
-fn centre_pixel(frame: &Frame) -> [u8; 4] {
+fn centre_pixel(frame: &FrameBuffer) -> [u8; 4] {
     frame.pixel(SIZE.0 / 2, SIZE.1 / 2)
 }
 
@@ -120,7 +120,7 @@ fn opposite_light_and_view_give_ambient_only_and_no_nan() {
         .pixels
         .iter()
         .zip(&frame.objects)
-        .filter(|(_, o)| **o != Frame::BACKGROUND)
+        .filter(|(_, o)| **o != FrameBuffer::BACKGROUND)
         .map(|(p, _)| p)
         .collect();
     assert!(drawn.len() > 1000);

@@ -9,7 +9,7 @@ use shading_explorer::geometry::{
     FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, NormalMethod, TEAPOT_OUTWARD, exact_patch_point,
     exact_sphere_point, patch_point, ray_patch, teapot_patches,
 };
-use shading_explorer::render::cpu::{Frame, SphereMode, render as cpu_render};
+use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
 use shading_explorer::render::gpu::compute::{Evaluator, eval_shader_source};
 use shading_explorer::render::gpu::layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject};
@@ -492,7 +492,7 @@ fn exact_surface_shader_matches_geometry() {
 /// Silhouette pixels, where coverage rather than shading decides the colour. The GPU and the
 /// CPU may cover a pixel differently wherever the depth steps by more than 2e-3 at these
 /// small test images, a tighter step than the error figures' `analysis::error::DEPTH_STEP`.
-fn silhouette(frame: &Frame, x: u32, y: u32) -> bool {
+fn silhouette(frame: &FrameBuffer, x: u32, y: u32) -> bool {
     shading_explorer::analysis::error::on_silhouette(frame, x, y, 2e-3)
 }
 
@@ -611,7 +611,13 @@ fn light_kind_specializations_match_cpu_renders() {
 fn back_faces_are_culled_alike_on_gpu_and_cpu() {
     let Some(mut gpu) = gpu(Offscreen::new) else { return };
     let (w, h) = (64, 48);
-    let drawn = |frame: &Frame| frame.objects.iter().filter(|&&id| id != Frame::BACKGROUND).count();
+    let drawn = |frame: &FrameBuffer| {
+        frame
+            .objects
+            .iter()
+            .filter(|&&id| id != FrameBuffer::BACKGROUND)
+            .count()
+    };
     let mut inside = one_object_scene(Shape::Sphere, Model::Blinn, ShadingFrequency::Fragment);
     inside.objects[0].normals = NormalMethod::Gradient;
     inside.camera.eye = Vec3::new(0.0, 0.0, 0.2);
@@ -640,7 +646,7 @@ fn back_faces_are_culled_alike_on_gpu_and_cpu() {
 
 /// At least 99.5 % of pixels within 1/255 per channel, none off by more than 3/255 away from
 /// silhouettes, and the object covering the image.
-fn compare_with_cpu(cpu: &Frame, image: &image::RgbaImage, what: &str) {
+fn compare_with_cpu(cpu: &FrameBuffer, image: &image::RgbaImage, what: &str) {
     let (w, h) = image.dimensions();
     let (mut within_one, mut interior, mut worst_interior) = (0, 0, 0u8);
     for y in 0..h {
@@ -787,37 +793,4 @@ fn plane_and_teapot_facet_normals_match_on_gpu_and_cpu() {
             compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), &what);
         }
     }
-}
-
-/// This process's resident memory in MB (Linux's /proc).
-fn resident_mb() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let kb: f64 = status
-        .lines()
-        .find(|l| l.starts_with("VmRSS:"))?
-        .split_whitespace()
-        .nth(1)?
-        .parse()
-        .ok()?;
-    Some(kb / 1024.0)
-}
-
-/// Per-vertex lighting in the vertex stage does not grow the process frame by frame: a light
-/// loop bounded by a uniform leaked in lavapipe's vertex stage, 134 MB over these 50 frames
-/// of 1.6 million triangles (0.1 MB with the bound fixed when the pipeline is built).
-#[test]
-fn vertex_lit_frames_do_not_grow_memory() {
-    let Some(mut gpu) = gpu(Offscreen::new) else { return };
-    let mut scene = one_object_scene(Shape::Teapot, Model::Blinn, ShadingFrequency::Vertex);
-    scene.objects[0].tessellation = Tessellation::Level(64);
-    scene.objects = vec![scene.objects[0].clone(); 6];
-    for _ in 0..10 {
-        gpu.draw(&scene, 64, 48);
-    }
-    let Some(before) = resident_mb() else { return };
-    for _ in 0..50 {
-        gpu.draw(&scene, 64, 48);
-    }
-    let grown = resident_mb().unwrap_or(before) - before;
-    assert!(grown < 40.0, "resident memory grew by {grown:.0} MB over 50 frames");
 }

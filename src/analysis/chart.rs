@@ -160,7 +160,7 @@ fn measure_one(
     scene: &Scene,
     method: Method,
     level: Option<u32>,
-    truth: &crate::render::cpu::Frame,
+    truth: &crate::render::cpu::FrameBuffer,
 ) -> (Point, Vec<[u8; 4]>) {
     let configured = configure(scene, method, level);
     let (w, h) = setup.size;
@@ -193,7 +193,7 @@ pub fn measure_scene(scene: &Scene, mut setup: Setup<'_>, mut progress: impl FnM
     let mut points = Vec::new();
     // The ground truth depends on the model only, not on frequency, level or normal method.
     let truth_for = |model| ground_truth(&Scene { model, ..scene.clone() }, w, h);
-    let mut truth: Option<(Model, crate::render::cpu::Frame)> = None;
+    let mut truth: Option<(Model, crate::render::cpu::FrameBuffer)> = None;
     for (k, method) in methods.iter().enumerate() {
         if truth.as_ref().is_none_or(|(model, _)| *model != method.model) {
             truth = Some((method.model, truth_for(method.model)));

@@ -1,6 +1,6 @@
 //! The error of a render against its ground truth, in units of one 8-bit step (1/255).
 
-use crate::render::cpu::Frame;
+use crate::render::cpu::FrameBuffer;
 
 /// Error figures of one render.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -32,7 +32,7 @@ pub const DEPTH_STEP: f32 = 0.01;
 /// another, such as the handle over the body; the error figures use [`DEPTH_STEP`]). The one
 /// rule the error figures and the GPU-against-CPU tests use.
 #[must_use]
-pub fn on_silhouette(frame: &Frame, x: u32, y: u32, depth_step: f32) -> bool {
+pub fn on_silhouette(frame: &FrameBuffer, x: u32, y: u32, depth_step: f32) -> bool {
     let (w, h) = (i64::from(frame.width), i64::from(frame.height));
     let at = |x: i64, y: i64| (y * w + x) as usize;
     let here = at(x.into(), y.into());
@@ -51,7 +51,7 @@ pub fn on_silhouette(frame: &Frame, x: u32, y: u32, depth_step: f32) -> bool {
 }
 
 /// [`on_silhouette`] in the truth, or where the render shows another object than the truth.
-fn is_silhouette(truth: &Frame, test: &Frame, x: u32, y: u32) -> bool {
+fn is_silhouette(truth: &FrameBuffer, test: &FrameBuffer, x: u32, y: u32) -> bool {
     let here = (y * truth.width + x) as usize;
     test.objects[here] != truth.objects[here] || on_silhouette(truth, x, y, DEPTH_STEP)
 }
@@ -62,7 +62,7 @@ fn brightness(p: [u8; 4]) -> f64 {
 
 /// Measures `test` against `truth` (same size).
 #[must_use]
-pub fn measure(test: &Frame, truth: &Frame) -> ErrorStats {
+pub fn measure(test: &FrameBuffer, truth: &FrameBuffer) -> ErrorStats {
     let mut stats = ErrorStats::default();
     let (mut sum, mut silhouette_sum) = (0.0f64, 0.0f64);
     let mut peaks: std::collections::HashMap<u32, (f64, f64)> = std::collections::HashMap::new();
@@ -71,15 +71,15 @@ pub fn measure(test: &Frame, truth: &Frame) -> ErrorStats {
             let i = (y * truth.width + x) as usize;
             let id = truth.objects[i];
             let (a, b) = (test.pixels[i], truth.pixels[i]);
-            if id != Frame::BACKGROUND {
+            if id != FrameBuffer::BACKGROUND {
                 let peak = peaks.entry(id).or_default();
                 peak.1 = peak.1.max(brightness(b));
             }
-            if test.objects[i] != Frame::BACKGROUND {
+            if test.objects[i] != FrameBuffer::BACKGROUND {
                 let peak = peaks.entry(test.objects[i]).or_default();
                 peak.0 = peak.0.max(brightness(a));
             }
-            if id == Frame::BACKGROUND && test.objects[i] == Frame::BACKGROUND {
+            if id == FrameBuffer::BACKGROUND && test.objects[i] == FrameBuffer::BACKGROUND {
                 continue;
             }
             let d = [0, 1, 2].map(|k| a[k].abs_diff(b[k]));

@@ -9,7 +9,7 @@
 use glam::{Vec2, Vec3};
 
 use crate::geometry::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, patch_point, ray_patch, teapot, teapot_patches};
-use crate::render::cpu::{Frame, SphereMode, rasterize_attribute, render};
+use crate::render::cpu::{FrameBuffer, SphereMode, rasterize_attribute, render};
 use crate::render::{View, to_rgba8};
 use crate::scene::{Scene, Shape, Tessellation};
 use crate::shading::shade;
@@ -19,7 +19,7 @@ const SEED_LEVEL: u32 = 32;
 
 /// The ground-truth frame of `scene` at `width` × `height`.
 #[must_use]
-pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> Frame {
+pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> FrameBuffer {
     let mut seeded = scene.clone();
     for object in &mut seeded.objects {
         if object.shape == Shape::Teapot {

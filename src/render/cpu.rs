@@ -18,23 +18,24 @@ pub enum SphereMode {
     Exact,
 }
 
-/// A rendered frame: 8-bit colours and, per pixel, the object index drawn there.
+/// A rendered frame buffer: 8-bit colours and, per pixel, the object index and depth drawn
+/// there (named apart from the shaders' `Frame`, their per-frame uniforms).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Frame {
+pub struct FrameBuffer {
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
     /// RGBA8 pixels, row 0 at the top.
     pub pixels: Vec<[u8; 4]>,
-    /// Object index per pixel; [`Frame::BACKGROUND`] where nothing was drawn.
+    /// Object index per pixel; [`FrameBuffer::BACKGROUND`] where nothing was drawn.
     pub objects: Vec<u32>,
     /// Normalized device depth per pixel (0 near, 1 far); infinity where nothing was drawn.
     pub depth: Vec<f32>,
 }
 
-impl Frame {
-    /// Marks a background pixel in [`Frame::objects`].
+impl FrameBuffer {
+    /// Marks a background pixel in [`FrameBuffer::objects`].
     pub const BACKGROUND: u32 = u32::MAX;
 
     /// The frame as an image.
@@ -142,7 +143,7 @@ impl ScreenTriangle {
 
 /// Renders `scene` at `width` × `height`.
 #[must_use]
-pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Frame {
+pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> FrameBuffer {
     let view = View::new(scene, width, height);
     let lights = scene.lights();
     let lighting = scene.lighting(&lights);
@@ -176,7 +177,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
     let background = to_rgba8(scene.background);
     let size = (width * height) as usize;
     let mut pixels = vec![background; size];
-    let mut ids = vec![Frame::BACKGROUND; size];
+    let mut ids = vec![FrameBuffer::BACKGROUND; size];
     let mut depth = vec![f32::INFINITY; size];
     const BAND: usize = 8;
     let band_len = BAND * width as usize;
@@ -200,7 +201,7 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
                 target.rasterize(triangle, &shading);
             }
         });
-    Frame {
+    FrameBuffer {
         width,
         height,
         pixels,
