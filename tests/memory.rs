@@ -6,11 +6,6 @@ use shading_explorer::render::gpu::Offscreen;
 use shading_explorer::scene::{MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Shape, Tessellation};
 use shading_explorer::shading::Model;
 
-/// The GPU, or `None` (after saying why) when there is none and none is required.
-fn gpu<T>(make: impl FnOnce() -> Result<T, shading_explorer::render::gpu::GpuError>) -> Option<T> {
-    shading_explorer::render::gpu::or_skip(make())
-}
-
 /// This process's resident memory in MB (Linux's /proc).
 fn resident_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -29,7 +24,9 @@ fn resident_mb() -> Option<f64> {
 /// of 1.6 million triangles (0.1 MB with the bound fixed when the pipeline is built).
 #[test]
 fn vertex_lit_frames_do_not_grow_memory() {
-    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let Some(mut gpu) = shading_explorer::render::gpu::or_skip(Offscreen::new()) else {
+        return;
+    };
     let mut scene = Scene {
         model: Model::Blinn,
         shading: ShadingFrequency::Vertex,

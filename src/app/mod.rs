@@ -101,7 +101,7 @@ pub struct ExplorerApp {
     /// The scene as last loaded or saved, for the title's unsaved mark.
     clean: editing::Edit,
     /// The file the scene was last loaded from or saved to.
-    scene_file: Option<String>,
+    scene_file: Option<Arc<str>>,
     /// The title last sent to the window.
     title: String,
     /// A load that waits for the user to discard unsaved edits.
@@ -249,7 +249,7 @@ impl ExplorerApp {
             initial_scene: scene.clone(),
             history: editing::History::default(),
             clean: editing::Edit(Arc::new(scene.clone())),
-            scene_file: options.scene.as_ref().map(|p| p.display().to_string()),
+            scene_file: options.scene.as_ref().map(|p| Arc::from(p.display().to_string())),
             title: String::new(),
             pending_load: None,
             panel_shown: true,
@@ -307,7 +307,7 @@ impl ExplorerApp {
             Ok(scene) => {
                 self.file_path = path.display().to_string();
                 self.clean = editing::Edit(Arc::new(scene.clone()));
-                self.scene_file = Some(self.file_path.clone());
+                self.scene_file = Some(Arc::from(self.file_path.as_str()));
                 self.remember(self.file_path.clone());
                 self.set_scene(scene);
                 self.status = format!("loaded {}", self.file_path);
@@ -436,7 +436,7 @@ impl ExplorerApp {
         self.status = match scene::save(&self.scene, std::path::Path::new(&self.file_path)) {
             Ok(()) => {
                 self.clean = editing::Edit(Arc::new(self.scene.clone()));
-                self.scene_file = Some(self.file_path.clone());
+                self.scene_file = Some(Arc::from(self.file_path.as_str()));
                 self.remember(self.file_path.clone());
                 format!("saved {}", self.file_path)
             }

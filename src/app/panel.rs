@@ -26,6 +26,7 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     studies_ui(app, ui);
     ui.separator();
     let clean = std::sync::Arc::clone(&app.clean.0);
+    // Both are shared, so the panel takes them without copying a string or a scene a frame.
     let path = app.scene_file.clone();
     let file = path.as_deref().map(|p| FileScene {
         scene: &clean,

@@ -35,6 +35,8 @@ pub struct BenchArgs {
     /// Also measure the frame's error against the ground truth (ray-cast spheres, ray/patch
     /// teapots) at the same size, inside and on the outline, and that of the speed peer's
     /// method (per-vertex shading at level 7, as freeglut tessellates the teapot) beside it.
+    /// Measured on the CPU reference render of the same scene and method, which knows each
+    /// pixel's object and depth; the GPU's frame is held to it within 1/255 by the tests.
     #[arg(long)]
     pub accuracy: bool,
 }
