@@ -27,15 +27,26 @@ struct Material {
     exponents: vec4<f32>,
 }
 
+// The switches of the lighting, one word each. Keep in sync with GpuFlags in
+// src/render/gpu/layout.rs.
+struct Flags {
+    // 0 Phong, 1 Blinn.
+    model: u32,
+    // 0 the lecture's, 1 OpenGL's.
+    convention: u32,
+    // How many of the lights buffer's entries are lit.
+    light_count: u32,
+    // 0 infinite, 1 local.
+    viewer: u32,
+}
+
 // Keep in sync with GpuFrame in src/render/gpu/layout.rs.
 struct Frame {
     clip_from_world: mat4x4<f32>,
     // xyz: eye position (local viewer) or direction toward the camera (infinite viewer).
     viewer: vec4<f32>,
     global_ambient: vec4<f32>,
-    // x: model (0 Phong, 1 Blinn), y: convention (0 lecture, 1 OpenGL), z: light count,
-    // w: viewer (0 infinite, 1 local).
-    flags: vec4<u32>,
+    flags: Flags,
     // xyz: the eye; w: 1 perspective, 0 orthographic (view rays for exact surfaces).
     eye: vec4<f32>,
     // The unit view direction (the orthographic view ray).
@@ -60,14 +71,15 @@ override VIEWER: u32 = 2u;
 override LIGHTS: u32 = 2u;
 
 // The number of lights the mesh pipelines are built for, or NO_LIGHT_COUNT (the default, the
-// compute shader) to read Frame.flags.z. A loop bounded by a uniform in a vertex shader leaked
-// about 8 bytes a triangle every frame in lavapipe's vertex stage (the Gouraud plate at level
-// 24: 7 MB a frame); a bound fixed when the pipeline is built does not, and unrolls.
+// compute shader) to read Frame.flags.light_count. A loop bounded by a uniform in a vertex
+// shader leaked about 8 bytes a triangle every frame in lavapipe's vertex stage (the Gouraud
+// plate at level 24: 7 MB a frame); a bound fixed when the pipeline is built does not, and
+// unrolls.
 const NO_LIGHT_COUNT: u32 = 4294967295u;
 override LIGHT_COUNT: u32 = NO_LIGHT_COUNT;
 
 fn light_count() -> u32 {
-    return select(LIGHT_COUNT, u_frame.flags.z, LIGHT_COUNT == NO_LIGHT_COUNT);
+    return select(LIGHT_COUNT, u_frame.flags.light_count, LIGHT_COUNT == NO_LIGHT_COUNT);
 }
 
 // Whether `light` is directional: fixed by LIGHTS, or read from place.w.
@@ -133,7 +145,7 @@ fn specular_power(cosine: f32, exponent: f32) -> f32 {
 
 // v at point p: toward the eye (local viewer) or the fixed direction (infinite viewer).
 fn view_vector(frame: Frame, p: vec3<f32>) -> vec4<f32> {
-    if specialized(VIEWER, frame.flags.w) == 1u {
+    if specialized(VIEWER, frame.flags.viewer) == 1u {
         return safe_normalize(frame.viewer.xyz - p);
     }
     return safe_normalize(frame.viewer.xyz);
@@ -152,7 +164,7 @@ fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, n: 
         f = attenuation(light.attenuation.xyz, safe_length(to_light));
     }
     var ambient = material.ambient.xyz * light.ambient.xyz;
-    if specialized(CONVENTION, frame.flags.y) == 1u {
+    if specialized(CONVENTION, frame.flags.convention) == 1u {
         ambient = ambient * f;
     }
     if l.w == 0.0 || v.w == 0.0 || n.w == 0.0 {
@@ -163,7 +175,7 @@ fn light_total(light: Light, frame: Frame, material: Material, p: vec3<f32>, n: 
         return ambient;
     }
     var s = 0.0;
-    if specialized(MODEL, frame.flags.x) == 0u {
+    if specialized(MODEL, frame.flags.model) == 0u {
         s = specular_power(dot(v.xyz, reflect_lecture(l.xyz, n.xyz)), material.exponents.x);
     } else {
         let h = halfway(l.xyz, v.xyz);

@@ -60,7 +60,12 @@ fn uploaded_objects(app: &ExplorerApp) -> Vec<shading_explorer::render::gpu::lay
 /// The model flag behind the picture on show (0 Phong, 1 Blinn).
 fn uploaded_model(app: &ExplorerApp) -> u32 {
     let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
-    viewport.uploaded().and_then(|u| u.0).expect("a frame was drawn").flags[0]
+    viewport
+        .uploaded()
+        .and_then(|u| u.0)
+        .expect("a frame was drawn")
+        .flags
+        .model
 }
 
 #[test]

@@ -12,7 +12,7 @@ use shading_explorer::geometry::{
 use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
 use shading_explorer::render::gpu::compute::{Evaluator, eval_shader_source};
-use shading_explorer::render::gpu::layout::{GpuFrame, GpuLight, GpuMaterial, GpuObject};
+use shading_explorer::render::gpu::layout::{GpuFlags, GpuFrame, GpuLight, GpuMaterial, GpuObject};
 use shading_explorer::render::gpu::{GpuContext, LightingSpecialization, Offscreen, mesh_shader_source};
 use shading_explorer::scene::{
     self, LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Shape, Tessellation,
@@ -33,6 +33,7 @@ fn wgsl_type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String
         _ => "other scalar",
     };
     match &module.types[ty].inner {
+        naga::TypeInner::Scalar(s) => scalar(s).to_owned(),
         naga::TypeInner::Vector { size, scalar: s } => format!("vec{}<{}>", *size as u8, scalar(s)),
         naga::TypeInner::Matrix {
             columns,
@@ -50,8 +51,10 @@ fn wgsl_type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String
 fn mirrored_type(field: &dyn std::any::Any) -> &'static str {
     if field.is::<[f32; 4]>() {
         "vec4<f32>"
-    } else if field.is::<[u32; 4]>() {
-        "vec4<u32>"
+    } else if field.is::<u32>() {
+        "u32"
+    } else if field.is::<GpuFlags>() {
+        "Flags"
     } else if field.is::<[[f32; 4]; 4]>() {
         "mat4x4<f32>"
     } else if field.is::<GpuMaterial>() {
@@ -130,7 +133,8 @@ fn gpu_layout_matches_wgsl() {
         assert_eq!(wgsl_constant(&module, name), rust, "{name}");
     }
     let (light, material, frame, object): (GpuLight, GpuMaterial, GpuFrame, GpuObject) = bytemuck::Zeroable::zeroed();
-    let cases: [RustLayout<'_>; 4] = [
+    let flags = frame.flags;
+    let cases: [RustLayout<'_>; 5] = [
         (
             "Light",
             size_of::<GpuLight>(),
@@ -200,6 +204,24 @@ fn gpu_layout_matches_wgsl() {
                 ("eye", offset_of!(GpuFrame, eye), mirrored_type(&frame.eye)),
                 ("forward", offset_of!(GpuFrame, forward), mirrored_type(&frame.forward)),
                 ("display", offset_of!(GpuFrame, display), mirrored_type(&frame.display)),
+            ],
+        ),
+        (
+            "Flags",
+            size_of::<GpuFlags>(),
+            vec![
+                ("model", offset_of!(GpuFlags, model), mirrored_type(&flags.model)),
+                (
+                    "convention",
+                    offset_of!(GpuFlags, convention),
+                    mirrored_type(&flags.convention),
+                ),
+                (
+                    "light_count",
+                    offset_of!(GpuFlags, light_count),
+                    mirrored_type(&flags.light_count),
+                ),
+                ("viewer", offset_of!(GpuFlags, viewer), mirrored_type(&flags.viewer)),
             ],
         ),
         (
@@ -679,9 +701,15 @@ fn renderer_uploads_what_the_scene_says() {
     let mut scene = Scene::default();
     gpu.draw(&scene, 64, 48);
     let (frame, lights, objects) = gpu.renderer().uploaded();
+    let flags = GpuFlags {
+        model: 1,
+        convention: 0,
+        light_count: 1,
+        viewer: 1,
+    };
     assert_eq!(
         frame.expect("uploaded").flags,
-        [1, 0, 1, 1],
+        flags,
         "Blinn, lecture, one light, local viewer"
     );
     assert_eq!(lights.len(), 1);
@@ -691,7 +719,12 @@ fn renderer_uploads_what_the_scene_says() {
     scene.lights.push(LightSpec::point(Vec3::ONE));
     gpu.draw(&scene, 64, 48);
     let (frame, lights, _) = gpu.renderer().uploaded();
-    assert_eq!(frame.expect("uploaded").flags[..3], [0, 0, 2]);
+    let flags = GpuFlags {
+        model: 0,
+        light_count: 2,
+        ..flags
+    };
+    assert_eq!(frame.expect("uploaded").flags, flags, "Phong, two lights");
     assert_eq!(lights.len(), 2);
 }
 

@@ -53,14 +53,28 @@ pub struct GpuFrame {
     pub viewer: [f32; 4],
     /// A.
     pub global_ambient: [f32; 4],
-    /// Model, convention, light count, viewer.
-    pub flags: [u32; 4],
+    /// Which model, convention, light count and viewer the lighting uses.
+    pub flags: GpuFlags,
     /// xyz: the eye; w: 1 perspective, 0 orthographic (view rays for exact surfaces).
     pub eye: [f32; 4],
     /// The unit view direction (the orthographic view ray).
     pub forward: [f32; 4],
     /// x: the exposure every displayed colour is multiplied by before clamping.
     pub display: [f32; 4],
+}
+
+/// WGSL `Flags`: the switches of the lighting, one word each.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Pod, Zeroable)]
+pub struct GpuFlags {
+    /// 0 Phong, 1 Blinn.
+    pub model: u32,
+    /// 0 the lecture's, 1 OpenGL's.
+    pub convention: u32,
+    /// How many of the lights buffer's entries are lit.
+    pub light_count: u32,
+    /// 0 infinite, 1 local.
+    pub viewer: u32,
 }
 
 /// WGSL `Object`.
@@ -119,20 +133,15 @@ impl GpuFrame {
     pub fn new(scene: &Scene, clip_from_world: Mat4, light_count: usize) -> Self {
         let perspective = scene.camera.projection == crate::scene::Projection::Perspective;
         let forward = (scene.camera.target - scene.camera.eye).normalize_or_zero();
-        let (viewer, local) = match scene.viewer {
-            ViewerMode::Local => (scene.camera.eye, 1),
-            ViewerMode::Infinite => (scene.camera.eye - scene.camera.target, 0),
+        let viewer = match scene.viewer {
+            ViewerMode::Local => scene.camera.eye,
+            ViewerMode::Infinite => scene.camera.eye - scene.camera.target,
         };
         Self {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             viewer: v4(viewer, 0.0),
             global_ambient: v4(scene.lit_global_ambient(), 0.0),
-            flags: [
-                u32::from(scene.model == Model::Blinn),
-                u32::from(scene.convention == Convention::OpenGl),
-                light_count as u32,
-                local,
-            ],
+            flags: GpuFlags::new(scene, light_count),
             eye: v4(scene.camera.eye, if perspective { 1.0 } else { 0.0 }),
             forward: v4(forward, 0.0),
             display: [scene.exposure, 0.0, 0.0, 0.0],
@@ -143,6 +152,19 @@ impl GpuFrame {
     #[must_use]
     pub fn for_view(scene: &Scene, view: &View, light_count: usize) -> Self {
         Self::new(scene, view.clip_from_world, light_count)
+    }
+}
+
+impl GpuFlags {
+    /// The switches of `scene`'s lighting, with `light_count` lights.
+    #[must_use]
+    pub fn new(scene: &Scene, light_count: usize) -> Self {
+        Self {
+            model: u32::from(scene.model == Model::Blinn),
+            convention: u32::from(scene.convention == Convention::OpenGl),
+            light_count: light_count as u32,
+            viewer: u32::from(scene.viewer == ViewerMode::Local),
+        }
     }
 }
 

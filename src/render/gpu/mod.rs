@@ -17,7 +17,7 @@ use wgpu::util::DeviceExt as _;
 use crate::geometry::NormalMethod;
 use crate::render::{View, object_in_view, object_mesh, outline_only, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
-use layout::{GpuFrame, GpuLight, GpuObject};
+use layout::{GpuFlags, GpuFrame, GpuLight, GpuObject};
 
 /// The lighting functions, shared by every shader module that lights anything.
 pub const LIGHTING_WGSL: &str = include_str!("../../../shaders/lighting.wgsl");
@@ -545,22 +545,22 @@ impl LightingSpecialization {
     /// The specialization for `scene`.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
-        let flags = GpuFrame::new(scene, glam::Mat4::IDENTITY, scene.lights.len()).flags;
+        let flags = GpuFlags::new(scene, scene.lights.len());
         let points = scene
             .lights
             .iter()
             .filter(|l| matches!(scene.light(l).kind, crate::shading::LightKind::Point(_)))
             .count();
         Self {
-            model: flags[0],
-            convention: flags[1],
-            viewer: flags[3],
+            model: flags.model,
+            convention: flags.convention,
+            viewer: flags.viewer,
             lights: match points {
                 0 => 0,
                 p if p == scene.lights.len() => 1,
                 _ => 2,
             },
-            light_count: scene.lights.len() as u32,
+            light_count: flags.light_count,
         }
     }
 
