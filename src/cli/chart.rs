@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::{Backend, open_gpu, parse_size, scene_or_default};
+use super::{BackendChoice, parse_size, scene_or_default};
 use crate::analysis::chart::{Setup, measure_scene, methods_chart, to_csv};
 use crate::analysis::studies;
 use crate::scene::Shape;
@@ -43,9 +43,8 @@ pub struct ChartArgs {
     /// Frames timed per configuration on the GPU.
     #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub frames: u32,
-    /// Renderer to time [default: gpu, falling back to cpu].
-    #[arg(long, value_enum)]
-    pub backend: Option<Backend>,
+    #[command(flatten)]
+    pub renderer: BackendChoice,
     /// For the lobe chart: the light's angle from the normal, in degrees [0, 89].
     #[arg(long, default_value_t = 30.0, value_parser = parse_light_angle)]
     pub light_angle: f32,
@@ -73,7 +72,7 @@ pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
     let (image, csv) = match args.kind {
         ChartKind::Methods => {
             let scene = scene_or_default(args.scene.as_deref())?;
-            let mut gpu = open_gpu(args.backend)?;
+            let mut gpu = args.renderer.open()?;
             let backend = gpu
                 .as_ref()
                 .map_or_else(|| "CPU".to_owned(), |g| g.context.adapter.name.clone());

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::{Backend, open_gpu, parse_size, render_image, scene_or_default};
+use super::{BackendChoice, parse_size, render_image, scene_or_default};
 use crate::analysis::compare::{Vary, render_grid};
 
 /// Arguments of `compare`.
@@ -20,9 +20,8 @@ pub struct CompareArgs {
     /// Size of each cell, WxH.
     #[arg(long, value_parser = parse_size, default_value = "320x240")]
     pub size: (u32, u32),
-    /// Renderer [default: gpu, falling back to cpu].
-    #[arg(long, value_enum)]
-    pub backend: Option<Backend>,
+    #[command(flatten)]
+    pub renderer: BackendChoice,
 }
 
 /// Renders every cell and writes the grid; nothing is written on failure.
@@ -36,7 +35,7 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<String> {
     let mut gpu = None;
     let (grid, count) = render_grid(&scene, &name, &args.vary, args.size, |cell, w, h| {
         if gpu.is_none() {
-            gpu = Some(open_gpu(args.backend).map_err(|e| e.to_string())?);
+            gpu = Some(args.renderer.open().map_err(|e| e.to_string())?);
         }
         render_image(gpu.as_mut().and_then(Option::as_mut), cell, w, h).map_err(|e| e.to_string())
     })

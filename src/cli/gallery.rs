@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use super::{Backend, open_gpu, parse_size, render_image};
+use super::{BackendChoice, parse_size, render_image};
 use crate::analysis::compare::grid_image;
 use crate::scene::{GALLERY, gallery_scene};
 
@@ -18,9 +18,8 @@ pub struct GalleryArgs {
     /// Cells per row, 1 to 9.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=9))]
     pub columns: u32,
-    /// Renderer [default: gpu, falling back to cpu].
-    #[arg(long, value_enum)]
-    pub backend: Option<Backend>,
+    #[command(flatten)]
+    pub renderer: BackendChoice,
 }
 
 /// Renders every case of the app's failure gallery and writes the captioned grid; nothing is
@@ -30,7 +29,7 @@ pub fn gallery(args: &GalleryArgs) -> anyhow::Result<String> {
         .map(gallery_scene)
         .collect::<Result<Vec<_>, String>>()
         .map_err(anyhow::Error::msg)?;
-    let mut gpu = open_gpu(args.backend)?;
+    let mut gpu = args.renderer.open()?;
     let (w, h) = args.size;
     let images = scenes
         .iter()

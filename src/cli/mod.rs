@@ -12,7 +12,7 @@ pub use chart::{ChartArgs, ChartKind, chart};
 pub use compare::{CompareArgs, compare};
 pub use eval::{EvalArgs, eval};
 pub use gallery::{GalleryArgs, gallery};
-pub use render::{Backend, RenderArgs, open_gpu, render, render_image};
+pub use render::{Backend, BackendChoice, RenderArgs, render, render_image};
 
 use std::path::Path;
 

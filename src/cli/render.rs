@@ -15,6 +15,33 @@ pub enum Backend {
     Cpu,
 }
 
+/// `--backend`, shared by the commands that draw with either renderer. (`--size` is not shared:
+/// each command has its own default.)
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub struct BackendChoice {
+    /// Renderer [default: gpu, falling back to cpu with a note when there is no GPU adapter].
+    #[arg(long, value_enum)]
+    pub backend: Option<Backend>,
+}
+
+impl BackendChoice {
+    /// The GPU renderer, or `None` for the CPU: asked for with `cpu`, or (saying so) when no
+    /// adapter is there and `gpu` was not asked for.
+    pub fn open(self) -> anyhow::Result<Option<Offscreen>> {
+        if self.backend == Some(Backend::Cpu) {
+            return Ok(None);
+        }
+        match Offscreen::new() {
+            Ok(gpu) => Ok(Some(gpu)),
+            Err(e) if self.backend == Some(Backend::Gpu) => Err(e.into()),
+            Err(e) => {
+                eprintln!("note: {e}; rendering on the CPU instead");
+                Ok(None)
+            }
+        }
+    }
+}
+
 /// Arguments of `render`.
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
@@ -26,9 +53,8 @@ pub struct RenderArgs {
     /// Image size, WxH.
     #[arg(long, value_parser = parse_size, default_value = "800x600")]
     pub size: (u32, u32),
-    /// Renderer [default: gpu, falling back to cpu with a note when there is no GPU adapter].
-    #[arg(long, value_enum)]
-    pub backend: Option<Backend>,
+    #[command(flatten)]
+    pub renderer: BackendChoice,
     /// Ray-cast spheres exactly instead of tessellating them (CPU only): the ground truth.
     #[arg(long)]
     pub exact_spheres: bool,
@@ -45,16 +71,16 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     let scene = scene_or_default(args.scene.as_deref())?;
     let (width, height) = args.size;
     crate::render::check_frame_budget(&scene, width, height).map_err(anyhow::Error::msg)?;
-    if args.exact_spheres && args.backend == Some(Backend::Gpu) {
+    if args.exact_spheres && args.renderer.backend == Some(Backend::Gpu) {
         anyhow::bail!("--exact-spheres ray-casts on the CPU; use it with --backend cpu");
     }
-    if args.msaa && (args.backend == Some(Backend::Cpu) || args.exact_spheres) {
+    if args.msaa && (args.renderer.backend == Some(Backend::Cpu) || args.exact_spheres) {
         anyhow::bail!("--msaa is a GPU option; the CPU renderer samples each pixel once");
     }
     let gpu = if args.exact_spheres {
         None
     } else {
-        open_gpu(args.backend)?
+        args.renderer.open()?
     };
     let gpu = match gpu {
         Some(gpu) if args.msaa => Some(Offscreen::with_samples(gpu.context, 4)),
@@ -79,22 +105,6 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
     }
     crate::io::write_png(&image, &args.output)?;
     Ok(format!("wrote {} ({width}x{height}, {backend})", args.output.display()))
-}
-
-/// The GPU renderer for `requested` (`None` means GPU with a CPU fallback): `Ok(None)` when
-/// the CPU should draw, an error when the GPU was asked for and there is none.
-pub fn open_gpu(requested: Option<Backend>) -> anyhow::Result<Option<Offscreen>> {
-    if requested == Some(Backend::Cpu) {
-        return Ok(None);
-    }
-    match Offscreen::new() {
-        Ok(gpu) => Ok(Some(gpu)),
-        Err(e) if requested == Some(Backend::Gpu) => Err(e.into()),
-        Err(e) => {
-            eprintln!("note: {e}; rendering on the CPU instead");
-            Ok(None)
-        }
-    }
 }
 
 /// Renders one image on the GPU if there is one, else on the CPU (tessellated spheres).
