@@ -975,3 +975,57 @@ fn a_field_resets_to_the_loaded_files_value() {
         "the file's value is not the preset's, so the test tells them apart"
     );
 }
+
+/// Runs frames until the dialog's thread has answered (5 s at most).
+fn until_answered(harness: &mut Harness<'static, ExplorerApp>) {
+    let start = std::time::Instant::now();
+    while harness.state().dialogs.is_open() {
+        assert!(start.elapsed().as_secs() < 5, "the dialog never answered");
+        harness.step();
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    harness.run();
+}
+
+#[test]
+fn a_file_chosen_in_a_dialog_is_loaded_or_saved_and_a_cancel_changes_nothing() {
+    use shading_explorer::app::Purpose;
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    let ctx = harness.ctx.clone();
+    // Open: the chosen file loads, as the Load button would.
+    let plane = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/plane.toml");
+    let chosen = plane.clone();
+    harness
+        .state_mut()
+        .dialogs
+        .ask(Purpose::Open, &ctx, move || Some(chosen));
+    until_answered(&mut harness);
+    assert_eq!(
+        harness.state().scene.objects[0].shape,
+        shading_explorer::scene::Shape::Plane,
+        "{}",
+        harness.state().status
+    );
+    assert_eq!(harness.state().file_path, plane.display().to_string());
+    // Save as: the scene is written to the chosen file, which becomes the file box's path.
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    let target = folder.path().join("chosen.toml");
+    let chosen = target.clone();
+    harness.get_by_label("Blinn (n·h)^β").click();
+    harness.run();
+    harness
+        .state_mut()
+        .dialogs
+        .ask(Purpose::Save, &ctx, move || Some(chosen));
+    until_answered(&mut harness);
+    let saved = shading_explorer::scene::load(&target).expect("the chosen file holds the scene");
+    assert_eq!(saved.model, Model::Blinn);
+    assert_eq!(harness.state().window_title(), "chosen.toml - shading-explorer");
+    // Cancel: nothing changes but the status line.
+    harness.state_mut().dialogs.ask(Purpose::Open, &ctx, || None);
+    until_answered(&mut harness);
+    assert_eq!(harness.state().status, "no file chosen");
+    assert_eq!(harness.state().file_path, target.display().to_string());
+    assert_eq!(harness.state().scene.model, Model::Blinn);
+}

@@ -56,7 +56,11 @@ fn changed_pixels(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
 fn cpu_renders_of_the_shipped_scenes_match_their_snapshots() {
     let bless = std::env::var_os("SHADING_EXPLORER_BLESS").is_some();
     let scenes = shipped_scenes();
-    assert!(scenes.len() >= 14, "found {} shipped scenes, fewer than the 14 of today", scenes.len());
+    assert!(
+        scenes.len() >= 14,
+        "found {} shipped scenes, fewer than the 14 of today",
+        scenes.len()
+    );
     let mut failures = Vec::new();
     for scene_path in &scenes {
         let scene = shading_explorer::scene::load(scene_path).expect("shipped scenes load");

@@ -2,6 +2,7 @@
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
 mod ab;
+mod dialog;
 mod drawer;
 mod editing;
 mod hedgehog;
@@ -19,6 +20,7 @@ use glam::Vec3;
 
 use crate::scene::{self, Scene};
 pub use ab::{AbMode, AbView, BSource, b_scene};
+pub use dialog::{FileDialogs, Purpose};
 pub use studies::{CompareWindow, SpeedWindow};
 pub use viewport::{Quality, SETTLE, Viewport};
 
@@ -106,6 +108,10 @@ pub struct ExplorerApp {
     title: String,
     /// A load that waits for the user to discard unsaved edits.
     pending_load: Option<PathBuf>,
+    /// The native Open and Save dialogs.
+    pub dialogs: dialog::FileDialogs,
+    /// Whether this system can show them (checked once at start).
+    pub dialogs_available: bool,
     /// Whether the side panel shows (P).
     pub panel_shown: bool,
     /// Presentation mode (F11): large UI, light theme, no panel.
@@ -252,6 +258,8 @@ impl ExplorerApp {
             scene_file: options.scene.as_ref().map(|p| Arc::from(p.display().to_string())),
             title: String::new(),
             pending_load: None,
+            dialogs: dialog::FileDialogs::default(),
+            dialogs_available: dialog::available(),
             panel_shown: true,
             presentation: false,
             help_open: false,
@@ -313,6 +321,21 @@ impl ExplorerApp {
                 self.status = format!("loaded {}", self.file_path);
             }
             Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    /// Loads or saves the file a dialog chose, once it has answered.
+    fn dialog_answered(&mut self) {
+        match self.dialogs.answer() {
+            Some((purpose, Some(path))) => {
+                self.file_path = path.display().to_string();
+                match purpose {
+                    dialog::Purpose::Open => self.load_file(),
+                    dialog::Purpose::Save => self.save_file(),
+                }
+            }
+            Some((_, None)) => self.status = "no file chosen".to_owned(),
+            None => {}
         }
     }
 
@@ -641,6 +664,7 @@ impl eframe::App for ExplorerApp {
             self.file_path = path.display().to_string();
             self.load_file();
         }
+        self.dialog_answered();
         // Neither panel is filled: the window's clear colour is the panel colour already, and
         // lavapipe would shade those pixels again (the view's panel under the picture, too).
         let unfilled = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);

@@ -2,6 +2,7 @@
 
 use glam::Vec3;
 
+use super::dialog::Purpose;
 use super::{ExplorerApp, LAYOUTS};
 use crate::geometry::NormalMethod;
 use crate::scene::{
@@ -67,16 +68,23 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         }
     });
     ui.horizontal(|ui| {
+        dialog_buttons(app, ui);
         if ui
             .button("Load")
-            .on_hover_text("Ctrl+O; or drop a .toml file on the window")
+            .on_hover_text("Ctrl+O: the file box's path; or drop a .toml file on the window")
             .clicked()
         {
             app.load_file();
         }
-        if ui.button("Save").on_hover_text("Ctrl+S").clicked() {
+        if ui
+            .button("Save")
+            .on_hover_text("Ctrl+S: to the file box's path")
+            .clicked()
+        {
             app.save_file();
         }
+    });
+    ui.horizontal(|ui| {
         let (can_undo, can_redo) = (app.history.can_undo(&app.drawn), app.history.can_redo(&app.drawn));
         if ui
             .add_enabled(can_undo, egui::Button::new("Undo"))
@@ -95,14 +103,36 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         if ui.button("Help").on_hover_text("F1: the keyboard shortcuts").clicked() {
             app.help_open = true;
         }
-    });
-    ui.horizontal(|ui| {
         let button = ui.button("Screenshot").on_hover_text("F12");
         if button.clicked() {
             app.act(super::editing::Action::Screenshot, ui.ctx());
         }
-        ui.text_edit_singleline(&mut app.screenshot_path).labelled_by(button.id);
+        ui.add(egui::TextEdit::singleline(&mut app.screenshot_path).desired_width(110.0))
+            .labelled_by(button.id);
     });
+}
+
+/// "Open…" and "Save as…": the native dialogs, or why there are none here.
+fn dialog_buttons(app: &mut ExplorerApp, ui: &mut egui::Ui) {
+    let enabled = app.dialogs_available && !app.dialogs.is_open();
+    let why = if app.dialogs_available {
+        "a dialog is open"
+    } else {
+        "no file dialog on this system (it needs an XDG desktop portal or zenity): type the path in the file box, or drop a file on the window"
+    };
+    for (label, purpose, what) in [
+        ("Open…", Purpose::Open, "choose a scene file to load"),
+        ("Save as…", Purpose::Save, "choose where to save the scene"),
+    ] {
+        let button = ui
+            .add_enabled(enabled, egui::Button::new(label))
+            .on_hover_text(what)
+            .on_disabled_hover_text(why);
+        if button.clicked() {
+            let current = std::path::PathBuf::from(&app.file_path);
+            app.dialogs.open(purpose, &current, ui.ctx());
+        }
+    }
 }
 
 fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
