@@ -1029,3 +1029,42 @@ fn a_file_chosen_in_a_dialog_is_loaded_or_saved_and_a_cancel_changes_nothing() {
     assert_eq!(harness.state().file_path, target.display().to_string());
     assert_eq!(harness.state().scene.model, Model::Blinn);
 }
+
+/// eframe's storage, in memory: what the window keeps between sessions.
+#[derive(Default)]
+struct MemoryStorage(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for MemoryStorage {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn a_collapsed_section_stays_collapsed_in_the_next_session() {
+    let Some(mut first) = harness() else { return };
+    first.run();
+    assert!(first.query_by_label("Lights (1)").is_some(), "Lights opens by default");
+    first.get_by_label("Lights").click();
+    first.run();
+    assert!(first.query_by_label("Lights (1)").is_none(), "collapsed");
+    // What eframe writes on exit (egui's memory, as RON under its key) and reads at start.
+    let mut storage = MemoryStorage::default();
+    first
+        .ctx
+        .memory(|memory| eframe::set_value(&mut storage, "egui", memory));
+    drop(first);
+    let Some(mut next) = harness() else { return };
+    let memory: egui::Memory = eframe::get_value(&storage, "egui").expect("egui's memory reads back");
+    next.ctx.memory_mut(|m| *m = memory);
+    next.run();
+    assert!(next.query_by_label("Lights (1)").is_none(), "still collapsed");
+    assert!(next.query_by_label("Add sphere").is_some(), "Objects stays open");
+}
