@@ -324,7 +324,7 @@ fn log_label(value: &f64) -> String {
 const LEGEND_FONT: f32 = 13.0;
 
 /// Width of the legend beside a chart of width `w`: its longest label, within [120, w/2].
-fn legend_width(series: &[Series], w: u32) -> u32 {
+pub(super) fn legend_width(series: &[Series], w: u32) -> u32 {
     let longest = series
         .iter()
         .map(|s| font::text_width(&s.label, LEGEND_FONT))
@@ -413,7 +413,7 @@ pub fn draw_log_chart(
 }
 
 /// The legend in its own area: one row per series, its sample drawn as the series is.
-fn draw_legend<DB: DrawingBackend>(
+pub(super) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     series: &[Series],
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {

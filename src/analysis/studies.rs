@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use plotters::prelude::*;
 
-use super::chart::{LEVELS, Series, SeriesStyle, draw_log_chart, palette};
+use super::chart::{LEVELS, Series, SeriesStyle, draw_legend, draw_log_chart, legend_width, palette};
 use super::{font, ground_truth, measure};
 use crate::geometry::{NormalMethod, sphere, sphere_derivatives};
 use crate::render::cpu::{SphereMode, render};
@@ -332,10 +332,27 @@ pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Resu
     for ((p, b), m) in own.phong.iter().zip(&own.blinn).zip(&matched.blinn) {
         csv.push_str(&format!("{},{:.6},{:.6},{:.6}\n", p.0, p.1, b.1, m.1));
     }
+    // Phong's curve is drawn broad under the others, and the best β's dashed: where the curves
+    // agree all of them still show.
     let series = [
-        (format!("Phong (v·r)^α, α = {alpha}"), own.phong, 0),
-        (format!("Blinn (n·h)^β, β = {beta}"), own.blinn, 1),
-        (format!("Blinn at the best β = {best:.1}"), matched.blinn, 2),
+        Series {
+            label: format!("Phong (v·r)^α, α = {alpha}"),
+            points: own.phong,
+            color: 0,
+            style: SeriesStyle::Line,
+        },
+        Series {
+            label: format!("Blinn (n·h)^β, β = {beta}"),
+            points: own.blinn,
+            color: 1,
+            style: SeriesStyle::Line,
+        },
+        Series {
+            label: format!("Blinn at the best β = {best:.1}"),
+            points: matched.blinn,
+            color: 2,
+            style: SeriesStyle::Dashed,
+        },
     ];
     font::ensure_registered();
     let (w, h) = size;
@@ -344,8 +361,9 @@ pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Resu
         let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let title = format!("specular lobes in the plane of l and n, light {light_deg}° from n");
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, (font::FAMILY, 20))
+        let root = root.titled(&title, (font::FAMILY, 20)).map_err(|e| e.to_string())?;
+        let (plot, legend) = root.split_horizontally(w.saturating_sub(legend_width(&series, w)));
+        let mut chart = ChartBuilder::on(&plot)
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(50)
@@ -359,22 +377,16 @@ pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Resu
             .axis_desc_style((font::FAMILY, 15))
             .draw()
             .map_err(|e| e.to_string())?;
-        for (label, points, color) in series {
-            let color = palette(color);
-            chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(label)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 14, y + 4)], color.filled()));
-        }
-        chart
-            .configure_series_labels()
-            .label_font((font::FAMILY, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+        for (k, s) in series.iter().enumerate() {
+            let style = palette(s.color).stroke_width(if k == 0 { 5 } else { 2 });
+            let points = s.points.iter().copied();
+            match s.style {
+                SeriesStyle::Dashed => chart.draw_series(DashedLineSeries::new(points, 9, 6, style)),
+                _ => chart.draw_series(LineSeries::new(points, style)),
+            }
             .map_err(|e| e.to_string())?;
+        }
+        draw_legend(&legend, &series).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
     }
     let image = image::RgbImage::from_raw(w, h, buffer).ok_or_else(|| "chart buffer size".to_owned())?;
