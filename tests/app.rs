@@ -39,6 +39,9 @@ fn settle(harness: &mut Harness<'static, ExplorerApp>) {
         let app = harness.state();
         let viewport = app.viewport.as_ref().expect("the harness has a wgpu render state");
         if !viewport.busy() && viewport.showing(&app.scene) == Some((Quality::Full, true)) {
+            // One frame more: the status line above the view was laid out before the picture
+            // arrived.
+            harness.step();
             return;
         }
         assert!(
@@ -662,6 +665,7 @@ fn switching_the_specular_term_off_changes_the_pixels_as_the_core_predicts() {
     settle(&mut harness);
     assert_eq!(harness.state().scene, without, "only the specular switch changed");
     let after = harness.render().expect("the harness renders");
+    keep_screenshot(&after, "app-terms.png");
     for (image, scene, what) in [(&before, &with, "specular on"), (&after, &without, "specular off")] {
         let (shown, core) = (
             on_screen(image),
@@ -780,7 +784,13 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_and_open_help() {
     assert!(harness.query_by_label("Scene file").is_none(), "the panel is hidden");
     harness.key_press(Key::P);
     harness.step();
-    // Presentation mode: larger UI, light theme, no panel; F11 again goes back.
+    // Presentation mode: larger UI, light theme, no panel; F11 again goes back. (Help closed,
+    // and the model and shading switched back, for its picture.)
+    for key in [Key::F1, Key::M, Key::V] {
+        harness.key_press(key);
+        harness.step();
+    }
+    assert!(!harness.state().help_open, "F1 again closes the help");
     harness.key_press(Key::F11);
     harness.step();
     assert!(harness.state().presentation);
@@ -790,6 +800,8 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_and_open_help() {
         harness.query_by_label("Scene file").is_none(),
         "no panel while presenting"
     );
+    settle(&mut harness);
+    keep_screenshot(&harness.render().expect("the harness renders"), "app-presentation.png");
     harness.key_press(Key::F11);
     harness.step();
     assert_eq!(harness.ctx.zoom_factor(), 1.0);
