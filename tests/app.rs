@@ -346,6 +346,8 @@ fn dragging_a_light_marker_moves_the_light_in_the_screen_plane() {
         (at - to).length() < 8.0,
         "the marker followed the pointer to {to:?}: {at:?}"
     );
+    settle(&mut harness);
+    keep_screenshot(&harness.render().expect("the harness renders"), "app-light-marker.png");
 }
 
 /// Pixels above the legend (the bottom 60 rows) that differ between `before` and `after` and
