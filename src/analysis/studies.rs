@@ -334,6 +334,7 @@ pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Resu
     }
     // Phong's curve is drawn broad under the others, and the best β's dashed: where the curves
     // agree all of them still show.
+    const STROKE_WIDTHS: [u32; 3] = [5, 2, 2];
     let series = [
         Series {
             label: format!("Phong (v·r)^α, α = {alpha}"),
@@ -377,8 +378,8 @@ pub fn lobe_chart(material: &Material, light_deg: f32, size: (u32, u32)) -> Resu
             .axis_desc_style((font::FAMILY, 15))
             .draw()
             .map_err(|e| e.to_string())?;
-        for (k, s) in series.iter().enumerate() {
-            let style = palette(s.color).stroke_width(if k == 0 { 5 } else { 2 });
+        for (s, width) in series.iter().zip(STROKE_WIDTHS) {
+            let style = palette(s.color).stroke_width(width);
             let points = s.points.iter().copied();
             match s.style {
                 SeriesStyle::Dashed => chart.draw_series(DashedLineSeries::new(points, 9, 6, style)),

@@ -53,8 +53,7 @@ fn native_dialog(purpose: Purpose, current: &Path) -> Option<PathBuf> {
 
 impl FileDialogs {
     /// Opens the native dialog for `purpose` (see [`FileDialogs::ask`]).
-    pub fn open(&mut self, purpose: Purpose, current: &Path, ctx: &egui::Context) {
-        let current = current.to_path_buf();
+    pub fn open(&mut self, purpose: Purpose, current: PathBuf, ctx: &egui::Context) {
         self.ask(purpose, ctx, move || native_dialog(purpose, &current));
     }
 

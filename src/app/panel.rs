@@ -129,8 +129,7 @@ fn dialog_buttons(app: &mut ExplorerApp, ui: &mut egui::Ui) {
             .on_hover_text(what)
             .on_disabled_hover_text(why);
         if button.clicked() {
-            let current = std::path::PathBuf::from(&app.file_path);
-            app.dialogs.open(purpose, &current, ui.ctx());
+            app.dialogs.open(purpose, app.file_path.clone().into(), ui.ctx());
         }
     }
 }

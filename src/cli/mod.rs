@@ -12,13 +12,50 @@ pub use chart::{ChartArgs, ChartKind, chart};
 pub use compare::{CompareArgs, compare};
 pub use eval::{EvalArgs, eval};
 pub use gallery::{GalleryArgs, gallery};
-pub use render::{Backend, BackendChoice, RenderArgs, render, render_image};
+pub use render::{RenderArgs, render, render_image};
 
 use std::path::Path;
 
 use glam::Vec3;
 
+use crate::render::gpu::Offscreen;
 use crate::scene::Scene;
+
+/// Which renderer draws the image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Backend {
+    /// The wgpu renderer (what the app shows).
+    Gpu,
+    /// The CPU reference renderer.
+    Cpu,
+}
+
+/// `--backend`, shared by the commands that draw with either renderer. (`--size` is not shared:
+/// each command has its own default.)
+#[derive(Clone, Copy, Debug, clap::Args)]
+pub struct BackendChoice {
+    /// Renderer [default: gpu, falling back to cpu with a note when there is no GPU adapter].
+    #[arg(long, value_enum)]
+    pub backend: Option<Backend>,
+}
+
+impl BackendChoice {
+    /// The GPU renderer, or `None` for the CPU: asked for with `cpu`, or (saying so) when no
+    /// adapter is there and `gpu` was not asked for.
+    pub fn open(self) -> anyhow::Result<Option<Offscreen>> {
+        if self.backend == Some(Backend::Cpu) {
+            return Ok(None);
+        }
+        match Offscreen::new() {
+            Ok(gpu) => Ok(Some(gpu)),
+            Err(e) if self.backend == Some(Backend::Gpu) => Err(e.into()),
+            Err(e) => {
+                eprintln!("note: {e}; rendering on the CPU instead");
+                Ok(None)
+            }
+        }
+    }
+}
 
 /// Parses `X,Y,Z` into a vector (for clap).
 pub fn parse_vec3(text: &str) -> Result<Vec3, String> {

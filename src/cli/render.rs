@@ -2,45 +2,9 @@
 
 use std::path::PathBuf;
 
-use super::{parse_size, scene_or_default};
+use super::{Backend, BackendChoice, parse_size, scene_or_default};
 use crate::render::cpu::{SphereMode, render as cpu_render};
 use crate::render::gpu::Offscreen;
-
-/// Which renderer draws the image.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Backend {
-    /// The wgpu renderer (what the app shows).
-    Gpu,
-    /// The CPU reference renderer.
-    Cpu,
-}
-
-/// `--backend`, shared by the commands that draw with either renderer. (`--size` is not shared:
-/// each command has its own default.)
-#[derive(Clone, Copy, Debug, clap::Args)]
-pub struct BackendChoice {
-    /// Renderer [default: gpu, falling back to cpu with a note when there is no GPU adapter].
-    #[arg(long, value_enum)]
-    pub backend: Option<Backend>,
-}
-
-impl BackendChoice {
-    /// The GPU renderer, or `None` for the CPU: asked for with `cpu`, or (saying so) when no
-    /// adapter is there and `gpu` was not asked for.
-    pub fn open(self) -> anyhow::Result<Option<Offscreen>> {
-        if self.backend == Some(Backend::Cpu) {
-            return Ok(None);
-        }
-        match Offscreen::new() {
-            Ok(gpu) => Ok(Some(gpu)),
-            Err(e) if self.backend == Some(Backend::Gpu) => Err(e.into()),
-            Err(e) => {
-                eprintln!("note: {e}; rendering on the CPU instead");
-                Ok(None)
-            }
-        }
-    }
-}
 
 /// Arguments of `render`.
 #[derive(Debug, clap::Args)]
