@@ -24,7 +24,9 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
 // Prefixed with surface.wgsl too, so it runs the same functions as fs_fragment_exact.
 @group(0) @binding(5) var<storage, read> s_patches: array<vec4<f32>>;
 
-// Three vec4 per case: o (xyz; w: patch index, or −1 for the unit sphere), d (xyz), seed (xy).
+// Three vec4 per case: o (xyz; w: patch index, −1 for the unit sphere, −2 for a silhouette
+// cap point, o then the eye and d.x its w), d (xyz), seed (xy; for a cap, its
+// vertex is (seed, d.y)).
 @group(0) @binding(6) var<storage, read> s_cases: array<vec4<f32>>;
 // Two vec4 per case: the point (w = 0 where the ray misses the sphere or the patch solve
 // fails) and its normal.
@@ -40,7 +42,10 @@ fn cs_exact_point(@builtin(global_invocation_id) id: vec3<u32>) {
     let d = s_cases[3u * i + 1u].xyz;
     let seed = s_cases[3u * i + 2u].xy;
     var found: SurfaceHit;
-    if o.w < 0.0 {
+    if o.w == -2.0 {
+        let p = silhouette_cap_point(vec3<f32>(seed, d.y), vec4<f32>(o.xyz, d.x));
+        found = SurfaceHit(SurfacePoint(p, p), true);
+    } else if o.w < 0.0 {
         found = exact_sphere_point(o.xyz, d);
     } else {
         found = exact_patch_point(load_net(u32(o.w)), o.xyz, d, seed, 1.0);

@@ -94,6 +94,23 @@ fn vs_fragment_lit(vertex: VertexIn) -> FragmentIn {
     return to_world(vertex);
 }
 
+// The eye in the object's space: the eye point (w = 1), or for an orthographic view the
+// direction toward the viewer (w = 0) (silhouette_cap_eye in src/render/mod.rs).
+fn object_eye() -> vec4<f32> {
+    if u_frame.eye.w == 1.0 {
+        return vec4<f32>((u_object.object_from_world * vec4<f32>(u_frame.eye.xyz, 1.0)).xyz, 1.0);
+    }
+    return vec4<f32>(-(u_object.object_from_world * vec4<f32>(u_frame.forward.xyz, 0.0)).xyz, 0.0);
+}
+
+// The sphere's silhouette cap: each vertex of the hemisphere toward +z moved onto the part of
+// the sphere the eye sees, the rim on the outline (place_cap in src/render/mod.rs).
+@vertex
+fn vs_sphere_cap(vertex: VertexIn) -> FragmentIn {
+    let p = silhouette_cap_point(vertex.position, object_eye());
+    return to_world(VertexIn(p, p, vertex.surface));
+}
+
 @vertex
 fn vs_vertex_lit(vertex: VertexIn) -> ColorIn {
     let world = to_world(vertex);
@@ -122,9 +139,10 @@ fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
 }
 
-// The exact sphere on its mesh: the fragment's view ray against the unit sphere in object
-// space gives the point and normal to shade; the depth is the mesh's, within half a pixel of
-// the outline (writing the hit's depth leaked memory on lavapipe and cost twice the time).
+// The exact sphere on its silhouette cap (or its UV sphere, from inside): the fragment's view
+// ray against the unit sphere in object space gives the point and normal to shade; the depth
+// is the mesh's, within half a pixel of the outline (writing the hit's depth leaked memory on
+// lavapipe and cost twice the time).
 @fragment
 fn fs_sphere_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;

@@ -238,3 +238,30 @@ fn sphere_fragment_point(o: vec3<f32>, d: vec3<f32>) -> SurfacePoint {
     let n = normalize_or(o, vec3<f32>(0.0, 1.0, 0.0));
     return SurfacePoint(n, n);
 }
+
+// Two unit vectors that make a right-handed orthonormal basis (t1, t2, n) with unit n
+// (orthonormal_basis in sphere.rs).
+fn orthonormal_basis(n: vec3<f32>) -> mat2x3<f32> {
+    let sign = select(-1.0, 1.0, n.z >= 0.0);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    return mat2x3<f32>(
+        vec3<f32>(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+        vec3<f32>(b, sign + n.y * n.y * a, -n.y),
+    );
+}
+
+// Where the silhouette cap's vertex q (the hemisphere toward +z) goes for an eye in the
+// sphere's space (w = 1 a point, w = 0 the direction toward a viewer at infinity): same angle
+// around the axis toward the eye, height c + (1 − c) q.z along it, the rim on the outline
+// (silhouette_cap_point in sphere.rs).
+fn silhouette_cap_point(q: vec3<f32>, eye: vec4<f32>) -> vec3<f32> {
+    let distance = length(eye.xyz);
+    let axis = eye.xyz / distance;
+    let c = select(0.0, 1.0 / distance, eye.w == 1.0);
+    let height = c + (1.0 - c) * q.z;
+    let around = length(q.xy);
+    let spread = select(0.0, sqrt(max(1.0 - height * height, 0.0)) / around, around > 0.0);
+    let basis = orthonormal_basis(axis);
+    return spread * (q.x * basis[0] + q.y * basis[1]) + height * axis;
+}

@@ -6,8 +6,8 @@
 
 use glam::Vec3;
 use shading_explorer::geometry::{
-    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, NormalMethod, TEAPOT_OUTWARD, exact_patch_point,
-    exact_sphere_point, patch_point, ray_patch, teapot_patches,
+    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, NormalMethod, SurfacePoint, TEAPOT_OUTWARD, exact_patch_point,
+    exact_sphere_point, patch_point, ray_patch, silhouette_cap_point, teapot_patches,
 };
 use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
@@ -428,6 +428,23 @@ fn exact_cases(rng: &mut Rng) -> Vec<ExactCase> {
         let d = if k % 97 == 0 { Vec3::ZERO } else { rng.vec(-1.0, 1.0) };
         cases.push(ExactCase::Sphere { o, d });
     }
+    for k in 0..1000 {
+        let direction = rng.vec(-1.0, 1.0);
+        let eye = match k % 2 {
+            0 => (direction.normalize() * rng.range(1.01, 30.0)).extend(1.0),
+            _ => direction.extend(0.0),
+        };
+        let (theta, phi) = (
+            if k % 5 == 0 {
+                1.5707964
+            } else {
+                rng.range(0.0, 1.5707964)
+            },
+            rng.range(0.0, 6.3),
+        );
+        let q = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        cases.push(ExactCase::Cap { eye, q });
+    }
     cases
 }
 
@@ -441,6 +458,7 @@ fn borderline(case: &ExactCase) -> bool {
             let closest = (o - o.dot(d) / d.length_squared().max(1e-30) * d).length();
             return (closest - 1.0).abs() < 1e-4;
         }
+        ExactCase::Cap { .. } => return false,
         ExactCase::Patch { patch, o, d, seed } => (patch, o, d, seed),
     };
     let patch = &teapot_patches()[patch];
@@ -457,18 +475,25 @@ fn borderline(case: &ExactCase) -> bool {
 /// their rounding where they are short, near a patch's corners.
 const NORMAL_TOLERANCE: f32 = 2e-5;
 
+/// Largest difference of a silhouette cap vertex, placed with square roots only.
+const CAP_TOLERANCE: f32 = 1e-5;
+
 #[test]
 fn exact_surface_shader_matches_geometry() {
     let Some(context) = gpu(GpuContext::new) else { return };
     let evaluator = Evaluator::new(&context);
     let cases = exact_cases(&mut Rng(0x0dd_ba11_5eed_cafe));
     let gpu = evaluator.exact_points(&context, &cases).expect("GPU evaluation");
-    let (mut worst, mut worst_normal, mut skipped) = (0.0f32, 0.0f32, 0);
+    let (mut worst, mut worst_normal, mut worst_cap, mut skipped) = (0.0f32, 0.0f32, 0.0f32, 0);
     for (case, g) in cases.iter().zip(&gpu) {
         let cpu = match *case {
             ExactCase::Sphere { o, d } => exact_sphere_point(o, d),
             ExactCase::Patch { patch, o, d, seed } => {
                 exact_patch_point(&teapot_patches()[patch], o, d, seed, TEAPOT_OUTWARD)
+            }
+            ExactCase::Cap { eye, q } => {
+                let p = silhouette_cap_point(q, eye);
+                Some(SurfacePoint { position: p, normal: p })
             }
         };
         if let Some(g) = g {
@@ -493,6 +518,14 @@ fn exact_surface_shader_matches_geometry() {
         };
         let position = (g.position - cpu.position).abs().max_element();
         let normal = (g.normal - cpu.normal).abs().max_element();
+        if let ExactCase::Cap { .. } = case {
+            worst_cap = worst_cap.max(position);
+            assert!(
+                position <= CAP_TOLERANCE,
+                "{case:?}: GPU {g:?} against geometry {cpu:?} ({position:e})"
+            );
+            continue;
+        }
         worst = worst.max(position);
         worst_normal = worst_normal.max(normal);
         assert!(
@@ -506,7 +539,7 @@ fn exact_surface_shader_matches_geometry() {
         cases.len()
     );
     eprintln!(
-        "{} cases ({skipped} borderline): worst point difference {worst:e}, normal {worst_normal:e}",
+        "{} cases ({skipped} borderline): worst point difference {worst:e}, normal {worst_normal:e}, cap vertex {worst_cap:e}",
         cases.len()
     );
 }
@@ -580,6 +613,67 @@ fn gpu_renders_match_cpu_renders() {
             }
         }
     }
+}
+
+/// The exact sphere drawn on its silhouette cap, seen orthographically, squashed and turned,
+/// from close by and from inside: the GPU draws what the CPU draws, and the cap's outline
+/// covers what the ray-cast sphere covers but for pixels along the rim (its chords lie within
+/// half a pixel of the outline).
+#[test]
+fn silhouette_cap_matches_on_gpu_and_cpu_and_covers_the_sphere() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let (w, h) = (160, 120);
+    let base = || {
+        let mut scene = one_object_scene(Shape::Sphere, Model::Blinn, ShadingFrequency::Fragment);
+        scene.objects[0].tessellation = Tessellation::Auto;
+        scene
+    };
+    let mut orthographic = base();
+    orthographic.camera.projection = scene::Projection::Orthographic;
+    orthographic.camera.ortho_height = 2.6;
+    let mut squashed = base();
+    squashed.objects[0].scale = Vec3::new(1.3, 0.6, 0.9);
+    squashed.objects[0].rotate_deg = Vec3::new(20.0, 35.0, -10.0);
+    let mut close = base();
+    close.camera.eye = Vec3::new(0.2, 0.3, 1.6);
+    for (what, scene) in [("orthographic", orthographic), ("squashed", squashed), ("close", close)] {
+        let view = shading_explorer::render::View::new(&scene, w, h);
+        assert!(
+            shading_explorer::render::silhouette_cap_eye(&scene, 0, &view).is_some(),
+            "{what}: on its cap"
+        );
+        let cpu = cpu_render(&scene, w, h, SphereMode::Tessellated);
+        compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), what);
+        let exact = cpu_render(&scene, w, h, SphereMode::Exact);
+        let drawn = |frame: &FrameBuffer| frame.objects.iter().filter(|&&o| o != FrameBuffer::BACKGROUND).count();
+        let differing = cpu.objects.iter().zip(&exact.objects).filter(|(a, b)| a != b).count();
+        assert!(
+            differing * 50 < drawn(&exact),
+            "{what}: {differing} pixels covered differently from the ray-cast sphere's {}",
+            drawn(&exact)
+        );
+    }
+    let mut inside = base();
+    inside.camera.eye = Vec3::new(0.1, 0.0, 0.5);
+    let view = shading_explorer::render::View::new(&inside, w, h);
+    assert_eq!(
+        shading_explorer::render::silhouette_cap_eye(&inside, 0, &view),
+        None,
+        "an eye inside sees the whole sphere: the UV sphere is drawn"
+    );
+    compare_with_cpu_anywhere(
+        &cpu_render(&inside, w, h, SphereMode::Tessellated),
+        &gpu.render(&inside, w, h).expect("GPU render"),
+    );
+}
+
+/// The same pixels within 1/255 everywhere (for pictures with no object to cover the image).
+fn compare_with_cpu_anywhere(cpu: &FrameBuffer, image: &image::RgbaImage) {
+    let worst = image
+        .enumerate_pixels()
+        .map(|(x, y, g)| (0..3).map(|k| cpu.pixel(x, y)[k].abs_diff(g.0[k])).max().unwrap_or(0))
+        .max();
+    assert!(worst <= Some(1), "off by {worst:?}/255");
 }
 
 /// The mesh pipelines specialized for no lights, directional lights only, point lights only, a

@@ -18,7 +18,7 @@ pub use ray::{
     FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, SurfacePoint, exact_patch_point, exact_sphere_point, patch_point,
     ray_patch, ray_triangle, ray_unit_sphere, sphere_fragment_point,
 };
-pub use sphere::{sphere, sphere_derivatives};
+pub use sphere::{cap_sees_sphere, silhouette_cap, silhouette_cap_point, sphere, sphere_derivatives};
 pub use teapot::{
     TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, mesh_chord_sag, outline_grids, teapot, teapot_chord_sag, teapot_outline,
     teapot_patches,

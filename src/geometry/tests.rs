@@ -419,3 +419,91 @@ fn outline_mesh_has_no_cracks() {
         );
     }
 }
+
+#[test]
+fn silhouette_cap_is_the_visible_hemisphere_facing_out_without_cracks() {
+    for level in [2, 8, 18, 40] {
+        let cap = silhouette_cap(level);
+        for [a, b, c] in cap.triangles() {
+            let n = face_normal(a, b, c).expect("no degenerate triangle is kept");
+            assert!(
+                n.dot(a + b + c) > 0.0,
+                "level {level}: a triangle faces into the sphere"
+            );
+            assert!(
+                a.z >= -1e-6 && b.z >= -1e-6 && c.z >= -1e-6,
+                "level {level}: past the outline"
+            );
+        }
+        cap.positions.iter().for_each(|&p| assert_unit(p, "cap vertex"));
+        let rim = cap.positions.iter().filter(|p| p.z.abs() < 1e-6).count() as u32;
+        assert_eq!(
+            rim,
+            2 * level.max(2),
+            "level {level}: the rim, on the outline, has the equator's segments"
+        );
+        // Every edge is shared by exactly two triangles except the rim's: closed up to the rim.
+        let mut edges = std::collections::HashMap::new();
+        for t in cap.indices.chunks_exact(3) {
+            for (i, j) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                *edges.entry((i.min(j), i.max(j))).or_insert(0) += 1;
+            }
+        }
+        let open = edges.values().filter(|&&n| n == 1).count() as u32;
+        assert!(
+            edges.values().all(|&n| n <= 2),
+            "level {level}: an edge with three triangles"
+        );
+        assert_eq!(
+            open,
+            2 * level.max(2),
+            "level {level}: open edges other than the rim (a crack)"
+        );
+    }
+    assert_eq!(
+        silhouette_cap(18).triangle_count(),
+        496,
+        "a few hundred where the UV sphere has 1,224"
+    );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn silhouette_cap_points_lie_where_the_eye_sees_the_sphere_and_the_rim_on_its_outline(
+        x in -1.0f32..1.0, y in -1.0f32..1.0, z in -1.0f32..1.0, distance in 1.01f32..30.0,
+        point in proptest::prelude::any::<bool>(), rim in proptest::prelude::any::<bool>(),
+        theta in 0.0f32..=std::f32::consts::FRAC_PI_2, phi in 0.0f32..std::f32::consts::TAU,
+    ) {
+        let direction = Vec3::new(x, y, z);
+        proptest::prop_assume!(direction.length() > 1e-3);
+        let eye = if point { (direction.normalize() * distance).extend(1.0) } else { direction.extend(0.0) };
+        proptest::prop_assert!(cap_sees_sphere(eye));
+        let theta = if rim { std::f32::consts::FRAC_PI_2 } else { theta };
+        let at = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
+        let p = silhouette_cap_point(at, eye);
+        proptest::prop_assert!((p.length() - 1.0).abs() < 1e-5, "{p} is off the sphere");
+        // Seen: p·(e − p) ≥ 0 for an eye point (p·e ≥ 1), p·d ≥ 0 toward a viewer at infinity;
+        // on the rim the view ray is tangent (equality).
+        let facing = if point { p.dot(eye.truncate()) - 1.0 } else { p.dot(direction.normalize()) };
+        proptest::prop_assert!(facing > -1e-4, "{eye} {at}: {p} faces away by {facing}");
+        if rim {
+            proptest::prop_assert!(facing.abs() < 1e-4, "{eye}: rim point {p} off the outline by {facing}");
+        }
+    }
+}
+
+#[test]
+fn an_eye_inside_the_sphere_or_without_a_direction_gets_no_cap() {
+    assert!(
+        !cap_sees_sphere(Vec3::new(0.0, 0.0, 0.5).extend(1.0)),
+        "an eye inside sees it all"
+    );
+    assert!(
+        !cap_sees_sphere(Vec3::new(0.0, 0.0, 1.0005).extend(1.0)),
+        "too close for f32"
+    );
+    assert!(!cap_sees_sphere(glam::Vec4::ZERO), "no direction");
+    assert!(cap_sees_sphere(Vec3::new(0.0, 0.0, 1.01).extend(1.0)));
+}

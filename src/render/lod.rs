@@ -43,7 +43,9 @@ fn curvature_radius(shape: Shape) -> f32 {
 /// - No finer than edges of 2 pixels (π r / 2 bands): beyond that the pixels sample the
 ///   shading themselves, so the shading bound gives way to the pixel grid.
 /// - Exact normals per fragment (`normals = "exact"`) shade the surface itself, so only the
-///   geometric rule applies: the triangles carry the outline and the depth, not the shading.
+///   geometric rule applies: the triangles carry the outline and the depth, not the shading
+///   (the sphere is then drawn on its silhouette cap, whose rim has the bands' 2·bands
+///   segments: [`crate::geometry::silhouette_cap`]).
 ///
 /// sphere bands = max(⌈π/Δ_geo⌉, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)); teapot level = max(outline
 /// level, min(⌈π/Δ_shading⌉, ⌈π r/2⌉)) with r the body's radius (0.61 units) on screen; at

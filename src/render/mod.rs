@@ -19,24 +19,58 @@ pub use quantize::to_rgba8;
 pub use timing::Timing;
 pub use view::View;
 
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
-    Mesh, NormalMethod, TEAPOT_OUTWARD, exact_patch_point, plane, sphere, sphere_fragment_point, teapot,
-    teapot_outline, teapot_patches,
+    Mesh, NormalMethod, TEAPOT_OUTWARD, cap_sees_sphere, exact_patch_point, plane, silhouette_cap,
+    silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline, teapot_patches,
 };
-use crate::scene::{Scene, Shape};
+use crate::scene::{Projection, Scene, Shape};
 use crate::shading::Material;
 
-/// The object's mesh in its own space at `level`: the teapot's outline mesh where it is
-/// shaded on its exact surface ([`outline_only`]), else the uniform grid of [`vertex_mesh`].
+/// The object's mesh in its own space at `level` in `view`: the sphere's silhouette cap where
+/// it is shaded on its exact surface and the eye is outside ([`silhouette_cap_eye`]; its
+/// vertices are placed for the eye by [`place_cap`] or the vertex shader), the teapot's outline
+/// mesh where it is ([`outline_only`]), else the uniform grid of [`vertex_mesh`].
 #[must_use]
-pub fn object_mesh(scene: &Scene, index: usize, level: u32) -> Mesh {
+pub fn object_mesh(scene: &Scene, index: usize, level: u32, view: &View) -> Mesh {
     let object = &scene.objects[index];
+    if silhouette_cap_eye(scene, index, view).is_some() {
+        return silhouette_cap(level);
+    }
     if outline_only(scene, index) {
         return teapot_outline(level);
     }
     vertex_mesh(object.shape, object.normals, level)
+}
+
+/// The eye in object `index`'s own space (w = 1 a point, w = 0 the direction toward a viewer
+/// at infinity) where the object is a sphere shaded per fragment on its exact surface and the
+/// eye is outside it: its triangles then carry only the outline and the depth, so it is drawn
+/// on the part the eye sees, a [`silhouette_cap`] whose rim is the outline.
+#[must_use]
+pub fn silhouette_cap_eye(scene: &Scene, index: usize, view: &View) -> Option<Vec4> {
+    let object = &scene.objects[index];
+    if object.shape != Shape::Sphere || ExactSurface::of(scene, index).is_none() {
+        return None;
+    }
+    let object_from_world = object.transform().world_from_object().inverse();
+    let eye = match view.projection {
+        Projection::Perspective => object_from_world.transform_point3(view.eye).extend(1.0),
+        Projection::Orthographic => (-object_from_world.transform_vector3(view.forward)).extend(0.0),
+    };
+    cap_sees_sphere(eye).then_some(eye)
+}
+
+/// The cap's vertices moved to where `eye` sees them ([`silhouette_cap_point`]), with the
+/// sphere's normal n = p.
+#[must_use]
+pub fn place_cap(mut cap: Mesh, eye: Vec4) -> Mesh {
+    for (p, n) in cap.positions.iter_mut().zip(&mut cap.normals) {
+        *p = silhouette_cap_point(*p, eye);
+        *n = *p;
+    }
+    cap
 }
 
 /// Whether object `index`'s triangles carry only its outline and depth: a teapot shaded per
@@ -84,10 +118,13 @@ pub fn draw_objects(scene: &Scene, view: &View) -> Vec<DrawObject> {
         .map(|index| {
             let level = tessellation_level(scene, index, view);
             let object = &scene.objects[index];
+            let mut mesh = object_mesh(scene, index, level, view);
+            if let Some(eye) = silhouette_cap_eye(scene, index, view) {
+                mesh = place_cap(mesh, eye);
+            }
             DrawObject {
                 index,
-                mesh: object_mesh(scene, index, level)
-                    .transformed_by(object.transform().world_from_object(), object.normal_matrix()),
+                mesh: mesh.transformed_by(object.transform().world_from_object(), object.normal_matrix()),
                 material: scene.material(index),
             }
         })

@@ -39,6 +39,14 @@ pub enum ExactCase {
         /// Interpolated (u, v).
         seed: Vec2,
     },
+    /// A vertex of the sphere's silhouette cap ([`crate::geometry::silhouette_cap_point`]),
+    /// always a hit, with n = p.
+    Cap {
+        /// The eye in the sphere's space (w = 1 a point, w = 0 a direction).
+        eye: Vec4,
+        /// The cap's vertex on the hemisphere toward +z.
+        q: Vec3,
+    },
 }
 
 impl Evaluator {
@@ -83,7 +91,7 @@ impl Evaluator {
     }
 
     /// The exact point and normal of each case, as `fs_fragment_exact` and `fs_sphere_exact`
-    /// find them (`None` where the ray misses the sphere or the patch solve fails).
+    /// find them (and `vs_sphere_cap` places a cap vertex) (`None` where the ray misses the sphere or the patch solve fails).
     pub fn exact_points(
         &self,
         context: &GpuContext,
@@ -95,6 +103,7 @@ impl Evaluator {
                 let (o, d, w, seed) = match *case {
                     ExactCase::Sphere { o, d } => (o, d, -1.0, Vec2::ZERO),
                     ExactCase::Patch { patch, o, d, seed } => (o, d, patch as f32, seed),
+                    ExactCase::Cap { eye, q } => (eye.truncate(), Vec3::new(eye.w, q.z, 0.0), -2.0, q.truncate()),
                 };
                 [
                     o.extend(w).to_array(),

@@ -14,8 +14,8 @@ use std::collections::HashMap;
 
 use wgpu::util::DeviceExt as _;
 
-use crate::geometry::NormalMethod;
-use crate::render::{View, object_in_view, object_mesh, outline_only, tessellation_level};
+use crate::geometry::{Mesh, NormalMethod};
+use crate::render::{View, object_in_view, object_mesh, outline_only, silhouette_cap_eye, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFlags, GpuFrame, GpuLight, GpuObject};
 
@@ -157,6 +157,9 @@ struct MeshKey {
     normals: NormalMethod,
     /// The teapot's outline mesh ([`crate::render::outline_only`]).
     outline: bool,
+    /// The sphere's silhouette cap ([`crate::render::silhouette_cap_eye`]), placed for the eye
+    /// by the vertex shader.
+    cap: bool,
 }
 
 /// A mesh on the GPU.
@@ -457,15 +460,17 @@ impl MeshRenderer {
                 level,
                 normals,
                 outline: outline_only(scene, index),
+                cap: silhouette_cap_eye(scene, index, view).is_some(),
             };
             let frame_number = self.frame_number;
             let mesh = self
                 .meshes
                 .entry(key)
-                .or_insert_with(|| upload_mesh(device, scene, index, level));
+                .or_insert_with(|| upload_mesh(device, &object_mesh(scene, index, level, view)));
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
             let surface = match (scene.shading, object.normals, object.shape) {
+                _ if key.cap => Surface::ExactSphereCap,
                 (f, NormalMethod::Exact, Shape::Sphere) if f.per_fragment() => Surface::ExactSphere,
                 (f, NormalMethod::Exact, Shape::Teapot) if f.per_fragment() => Surface::ExactTeapot,
                 _ => Surface::Interpolated,
@@ -522,6 +527,8 @@ enum Surface {
     Interpolated,
     /// The exact sphere: each fragment's view ray against the sphere (`fs_sphere_exact`).
     ExactSphere,
+    /// The exact sphere on its silhouette cap, placed for the eye by `vs_sphere_cap`.
+    ExactSphereCap,
     /// The exact teapot patch, by ray/patch Newton steps (`fs_fragment_exact`).
     ExactTeapot,
 }
@@ -600,6 +607,7 @@ fn build_pipeline(
         (ShadingFrequency::Vertex, _) => ("vs_vertex_lit", "fs_vertex_lit"),
         (_, Surface::Interpolated) => ("vs_fragment_lit", "fs_fragment_lit"),
         (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_exact"),
+        (_, Surface::ExactSphereCap) => ("vs_sphere_cap", "fs_sphere_exact"),
         (_, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
     };
     let normals_view = if key.frequency == ShadingFrequency::Normals {
@@ -652,8 +660,7 @@ fn build_pipeline(
     })
 }
 
-fn upload_mesh(device: &wgpu::Device, scene: &Scene, index: usize, level: u32) -> GpuMesh {
-    let mesh = object_mesh(scene, index, level);
+fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
     let vertices: Vec<[f32; 9]> = mesh
         .positions
         .iter()
