@@ -10,6 +10,9 @@ struct Object {
     normal_matrix: mat4x4<f32>,
     // The inverse of world_from_object.
     object_from_world: mat4x4<f32>,
+    // The eye in the object's space: w = 1 the eye point, w = 0 the direction toward a viewer
+    // at infinity (View::eye_in).
+    eye: vec4<f32>,
     material: Material,
 }
 
@@ -94,20 +97,11 @@ fn vs_fragment_lit(vertex: VertexIn) -> FragmentIn {
     return to_world(vertex);
 }
 
-// The eye in the object's space: the eye point (w = 1), or for an orthographic view the
-// direction toward the viewer (w = 0) (silhouette_cap_eye in src/render/mod.rs).
-fn object_eye() -> vec4<f32> {
-    if u_frame.eye.w == 1.0 {
-        return vec4<f32>((u_object.object_from_world * vec4<f32>(u_frame.eye.xyz, 1.0)).xyz, 1.0);
-    }
-    return vec4<f32>(-(u_object.object_from_world * vec4<f32>(u_frame.forward.xyz, 0.0)).xyz, 0.0);
-}
-
 // The sphere's silhouette cap: each vertex of the hemisphere toward +z moved onto the part of
 // the sphere the eye sees, the rim on the outline (place_cap in src/render/mod.rs).
 @vertex
 fn vs_sphere_cap(vertex: VertexIn) -> FragmentIn {
-    let p = silhouette_cap_point(vertex.position, object_eye());
+    let p = silhouette_cap_point(vertex.position, u_object.eye);
     return to_world(VertexIn(p, p, vertex.surface));
 }
 

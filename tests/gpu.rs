@@ -243,6 +243,7 @@ fn gpu_layout_matches_wgsl() {
                     offset_of!(GpuObject, object_from_world),
                     mirrored_type(&object.object_from_world),
                 ),
+                ("eye", offset_of!(GpuObject, eye), mirrored_type(&object.eye)),
                 (
                     "material",
                     offset_of!(GpuObject, material),

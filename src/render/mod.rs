@@ -25,7 +25,7 @@ use crate::geometry::{
     Mesh, NormalMethod, TEAPOT_OUTWARD, cap_sees_sphere, exact_patch_point, plane, silhouette_cap,
     silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline, teapot_patches,
 };
-use crate::scene::{Projection, Scene, Shape};
+use crate::scene::{Scene, Shape};
 use crate::shading::Material;
 
 /// The object's mesh in its own space at `level` in `view`: the sphere's silhouette cap where
@@ -54,11 +54,7 @@ pub fn silhouette_cap_eye(scene: &Scene, index: usize, view: &View) -> Option<Ve
     if object.shape != Shape::Sphere || ExactSurface::of(scene, index).is_none() {
         return None;
     }
-    let object_from_world = object.transform().world_from_object().inverse();
-    let eye = match view.projection {
-        Projection::Perspective => object_from_world.transform_point3(view.eye).extend(1.0),
-        Projection::Orthographic => (-object_from_world.transform_vector3(view.forward)).extend(0.0),
-    };
+    let eye = view.eye_in(object.transform().world_from_object().inverse());
     cap_sees_sphere(eye).then_some(eye)
 }
 

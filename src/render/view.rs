@@ -96,6 +96,16 @@ impl View {
         }
     }
 
+    /// The eye in the space `object_from_world` maps the world to: w = 1 the eye point
+    /// (perspective), w = 0 the direction toward a viewer at infinity (orthographic).
+    #[must_use]
+    pub fn eye_in(&self, object_from_world: Mat4) -> Vec4 {
+        match self.projection {
+            Projection::Perspective => object_from_world.transform_point3(self.eye).extend(1.0),
+            Projection::Orthographic => (-object_from_world.transform_vector3(self.forward)).extend(0.0),
+        }
+    }
+
     /// The clip-space position of a world point.
     #[must_use]
     pub fn clip(&self, p: Vec3) -> Vec4 {

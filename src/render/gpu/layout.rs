@@ -87,6 +87,9 @@ pub struct GpuObject {
     pub normal_matrix: [[f32; 4]; 4],
     /// The inverse of world_from_object (view rays into the object's space).
     pub object_from_world: [[f32; 4]; 4],
+    /// The eye in the object's space: w = 1 the eye point, w = 0 the direction toward a viewer
+    /// at infinity ([`crate::render::View::eye_in`]; where a silhouette cap is placed from).
+    pub eye: [f32; 4],
     /// The object's material.
     pub material: GpuMaterial,
 }
@@ -169,14 +172,17 @@ impl GpuFlags {
 }
 
 impl GpuObject {
-    /// The object's transform and `material` (resolved by the scene) as the shader reads them.
+    /// The object's transform, `material` (resolved by the scene) and the eye of `view` in its
+    /// space, as the shader reads them.
     #[must_use]
-    pub fn new(object: &ObjectSpec, material: Material) -> Self {
+    pub fn new(object: &ObjectSpec, material: Material, view: &crate::render::View) -> Self {
         let transform = object.transform();
+        let object_from_world = transform.world_from_object().inverse();
         Self {
             world_from_object: transform.world_from_object().to_cols_array_2d(),
             normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
-            object_from_world: transform.world_from_object().inverse().to_cols_array_2d(),
+            object_from_world: object_from_world.to_cols_array_2d(),
+            eye: view.eye_in(object_from_world).to_array(),
             material: GpuMaterial::new(&material),
         }
     }

@@ -426,7 +426,7 @@ impl MeshRenderer {
             .extend(scene.lights.iter().map(|l| GpuLight::new(&scene.light(l))));
         self.scratch_objects.clear();
         self.scratch_objects
-            .extend((0..scene.objects.len()).map(|i| GpuObject::new(&scene.objects[i], scene.material(i))));
+            .extend((0..scene.objects.len()).map(|i| GpuObject::new(&scene.objects[i], scene.material(i), view)));
         let frame = GpuFrame::for_view(scene, view, scene.lights.len());
         if self.frame_contents != Some(frame) {
             queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&frame));
