@@ -166,6 +166,7 @@ pub fn cap_sees_sphere(eye: Vec4) -> bool {
     }
 }
 
-/// How far outside the unit sphere an eye must be for [`cap_sees_sphere`]: closer, the rim's
-/// angle acos(1/|eye|) turns too fast for f32.
+/// How far outside the unit sphere an eye point must be for [`cap_sees_sphere`]: closer, the
+/// cap it sees shrinks toward a point (its heights c + (1 − c) q·z all near 1) and f32 can no
+/// longer tell its rings apart.
 const CAP_EYE_CLEARANCE: f32 = 1e-3;

@@ -91,7 +91,8 @@ impl Evaluator {
     }
 
     /// The exact point and normal of each case, as `fs_fragment_exact` and `fs_sphere_exact`
-    /// find them (and `vs_sphere_cap` places a cap vertex) (`None` where the ray misses the sphere or the patch solve fails).
+    /// find them and `vs_sphere_cap` places a cap vertex (`None` where the ray misses the
+    /// sphere or the patch solve fails).
     pub fn exact_points(
         &self,
         context: &GpuContext,
