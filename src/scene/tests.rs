@@ -12,6 +12,20 @@ fn empty_file_is_the_default_scene() {
 }
 
 #[test]
+fn absent_lights_and_objects_mean_the_built_in_ones_and_empty_lists_mean_none() {
+    let absent = parse("model = \"phong\"", "absent.toml").expect("valid");
+    assert_eq!((absent.lights.len(), absent.objects.len()), (1, 2));
+    let empty = parse("lights = []\nobjects = []", "empty-lists.toml").expect("valid");
+    assert_eq!((empty.lights.len(), empty.objects.len()), (0, 0));
+    let round = parse(&empty.to_toml(), "round.toml").expect("valid");
+    assert_eq!(
+        (round.lights.len(), round.objects.len()),
+        (0, 0),
+        "an empty scene stays empty when saved"
+    );
+}
+
+#[test]
 fn default_scene_round_trips_through_toml() {
     let scene = Scene::default();
     let text = scene.to_toml();
