@@ -672,9 +672,15 @@ fn silhouette_cap_matches_on_gpu_and_cpu_and_covers_the_sphere() {
 fn compare_with_cpu_anywhere(cpu: &FrameBuffer, image: &image::RgbaImage) {
     let worst = image
         .enumerate_pixels()
-        .map(|(x, y, g)| (0..3).map(|k| cpu.pixel(x, y)[k].abs_diff(g.0[k])).max().unwrap_or(0))
+        .map(|(x, y, _)| pixel_difference(cpu, image, x, y))
         .max();
     assert!(worst <= Some(1), "off by {worst:?}/255");
+}
+
+/// The largest channel difference at (x, y) between the CPU frame and the GPU image.
+fn pixel_difference(cpu: &FrameBuffer, image: &image::RgbaImage, x: u32, y: u32) -> u8 {
+    let (c, g) = (cpu.pixel(x, y), image.get_pixel(x, y).0);
+    (0..3).map(|k| c[k].abs_diff(g[k])).max().unwrap_or(0)
 }
 
 /// The mesh pipelines specialized for no lights, directional lights only, point lights only, a
@@ -768,8 +774,7 @@ fn compare_with_cpu(cpu: &FrameBuffer, image: &image::RgbaImage, what: &str) {
     let (mut within_one, mut interior, mut worst_interior) = (0, 0, 0u8);
     for y in 0..h {
         for x in 0..w {
-            let (c, g) = (cpu.pixel(x, y), image.get_pixel(x, y).0);
-            let d = (0..3).map(|k| c[k].abs_diff(g[k])).max().unwrap_or(0);
+            let d = pixel_difference(cpu, image, x, y);
             within_one += usize::from(d <= 1);
             if !silhouette(cpu, x, y) {
                 interior += 1;

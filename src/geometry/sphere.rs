@@ -107,9 +107,9 @@ pub fn silhouette_cap(level: u32) -> Mesh {
 fn zip_rings(mesh: &mut Mesh, (inner, n_inner): (u32, u32), (outer, n_outer): (u32, u32)) {
     let (mut i, mut j) = (0, 0);
     while i < n_inner || j < n_outer {
-        let at = |k: u32, n: u32| k as f32 / n as f32;
         let (a, b) = (inner + i % n_inner, outer + j % n_outer);
-        if j < n_outer && (i == n_inner || at(j + 1, n_outer) <= at(i + 1, n_inner)) {
+        // (j + 1)/n_outer ≤ (i + 1)/n_inner, in integers.
+        if j < n_outer && (i == n_inner || (j + 1) * n_inner <= (i + 1) * n_outer) {
             mesh.push_triangle(a, b, outer + (j + 1) % n_outer);
             j += 1;
         } else {

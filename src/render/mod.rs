@@ -28,14 +28,14 @@ use crate::geometry::{
 use crate::scene::{Scene, Shape};
 use crate::shading::Material;
 
-/// The object's mesh in its own space at `level` in `view`: the sphere's silhouette cap where
-/// it is shaded on its exact surface and the eye is outside ([`silhouette_cap_eye`]; its
-/// vertices are placed for the eye by [`place_cap`] or the vertex shader), the teapot's outline
-/// mesh where it is ([`outline_only`]), else the uniform grid of [`vertex_mesh`].
+/// The object's mesh in its own space at `level`: the sphere's silhouette cap where `cap` (the
+/// object has a [`silhouette_cap_eye`]; its vertices are then placed for the eye by
+/// [`place_cap`] or the vertex shader), the teapot's outline mesh where it is shaded on its
+/// exact surface ([`outline_only`]), else the uniform grid of [`vertex_mesh`].
 #[must_use]
-pub fn object_mesh(scene: &Scene, index: usize, level: u32, view: &View) -> Mesh {
+pub fn object_mesh(scene: &Scene, index: usize, level: u32, cap: bool) -> Mesh {
     let object = &scene.objects[index];
-    if silhouette_cap_eye(scene, index, view).is_some() {
+    if cap {
         return silhouette_cap(level);
     }
     if outline_only(scene, index) {
@@ -50,11 +50,10 @@ pub fn object_mesh(scene: &Scene, index: usize, level: u32, view: &View) -> Mesh
 /// on the part the eye sees, a [`silhouette_cap`] whose rim is the outline.
 #[must_use]
 pub fn silhouette_cap_eye(scene: &Scene, index: usize, view: &View) -> Option<Vec4> {
-    let object = &scene.objects[index];
-    if object.shape != Shape::Sphere || ExactSurface::of(scene, index).is_none() {
+    if scene.objects[index].shape != Shape::Sphere {
         return None;
     }
-    let eye = view.eye_in(object.transform().world_from_object().inverse());
+    let eye = view.eye_in(ExactSurface::of(scene, index)?.object_from_world);
     cap_sees_sphere(eye).then_some(eye)
 }
 
@@ -114,10 +113,12 @@ pub fn draw_objects(scene: &Scene, view: &View) -> Vec<DrawObject> {
         .map(|index| {
             let level = tessellation_level(scene, index, view);
             let object = &scene.objects[index];
-            let mut mesh = object_mesh(scene, index, level, view);
-            if let Some(eye) = silhouette_cap_eye(scene, index, view) {
-                mesh = place_cap(mesh, eye);
-            }
+            let eye = silhouette_cap_eye(scene, index, view);
+            let mesh = object_mesh(scene, index, level, eye.is_some());
+            let mesh = match eye {
+                Some(eye) => place_cap(mesh, eye),
+                None => mesh,
+            };
             DrawObject {
                 index,
                 mesh: mesh.transformed_by(object.transform().world_from_object(), object.normal_matrix()),

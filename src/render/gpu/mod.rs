@@ -466,7 +466,7 @@ impl MeshRenderer {
             let mesh = self
                 .meshes
                 .entry(key)
-                .or_insert_with(|| upload_mesh(device, &object_mesh(scene, index, level, view)));
+                .or_insert_with(|| upload_mesh(device, &object_mesh(scene, index, level, key.cap)));
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
             let surface = match (scene.shading, object.normals, object.shape) {
