@@ -721,6 +721,63 @@ fn bench_accuracy_reports_the_error_beside_the_peers_method() {
     assert!(own < 1.0 && peer > 4.0 * own, "own {own}, peer's method {peer}: {text}");
 }
 
+/// `bench --error-map` writes where the frame differs from the ground truth: the picture's
+/// size with the legend below, the background black, the teapot's exact pixels grey; a
+/// folder that does not exist fails with the path named.
+#[test]
+fn bench_error_map_shows_the_objects_and_their_errors() {
+    let dir = scratch("error-map");
+    let path = dir.join("map.png");
+    let run = |path: &Path| {
+        binary()
+            .args([
+                "bench",
+                "scenes/teapot.toml",
+                "--backend",
+                "cpu",
+                "--frames",
+                "1",
+                "--size",
+                "96x96",
+            ])
+            .arg("--error-map")
+            .arg(path)
+            .output()
+            .expect("runs")
+    };
+    let output = run(&path);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{text} {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(
+        text.contains("error: interior RMS ") && text.contains(&format!("error map written to {}", path.display())),
+        "{text}"
+    );
+    let map = image::open(&path).expect("a PNG").to_rgb8();
+    assert_eq!(map.width(), 96);
+    assert!(map.height() > 96, "a legend below the picture");
+    assert_eq!(map.get_pixel(0, 0).0, [0, 0, 0], "the background is black");
+    let grey = (0..96)
+        .flat_map(|y| (0..96).map(move |x| (x, y)))
+        .filter(|&(x, y)| map.get_pixel(x, y).0 == [48, 48, 48])
+        .count();
+    let interior = number_after(&text, " over ") as usize;
+    assert!(
+        grey > 9 * interior / 10 && grey <= interior,
+        "nearly every interior pixel has no difference: {grey} grey of {interior}"
+    );
+    let missing = dir.join("no such folder").join("map.png");
+    let failed = run(&missing);
+    let stderr = String::from_utf8_lossy(&failed.stderr);
+    assert!(
+        !failed.status.success() && stderr.contains(&missing.display().to_string()),
+        "{stderr}"
+    );
+}
+
 /// A tiny tmpfs mounted for one test, unmounted when dropped (needs root; `None` otherwise).
 struct TinyDisk(PathBuf);
 

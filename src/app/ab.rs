@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use super::drawer::{Drawer, Quality, Request};
 use super::viewport::Viewport;
-use crate::analysis::error::difference_steps;
+use crate::analysis::error::{HEAT_BINS, difference_steps, heat_label};
 use crate::scene::{Scene, ShadingFrequency};
 use crate::shading::Model;
 
@@ -33,25 +33,10 @@ pub enum AbMode {
     Difference,
 }
 
-/// The heat map's bins: the smallest difference in 8-bit steps each starts at, and its colour.
-pub const HEAT_BINS: [(u8, egui::Color32); 7] = [
-    (0, egui::Color32::from_rgb(0, 0, 0)),
-    (1, egui::Color32::from_rgb(40, 40, 170)),
-    (2, egui::Color32::from_rgb(30, 150, 210)),
-    (4, egui::Color32::from_rgb(50, 200, 60)),
-    (8, egui::Color32::from_rgb(230, 200, 40)),
-    (16, egui::Color32::from_rgb(240, 100, 30)),
-    (32, egui::Color32::from_rgb(255, 255, 255)),
-];
-
-/// The heat map's colour for a difference of `steps`.
-#[must_use]
-pub fn heat_color(steps: u8) -> egui::Color32 {
-    HEAT_BINS
-        .iter()
-        .rev()
-        .find(|(from, _)| steps >= *from)
-        .map_or(egui::Color32::BLACK, |&(_, c)| c)
+/// The heat map's colour for a difference of `steps` ([`crate::analysis::error::heat_color`]).
+fn heat_color(steps: u8) -> egui::Color32 {
+    let [r, g, b] = crate::analysis::error::heat_color(steps);
+    egui::Color32::from_rgb(r, g, b)
 }
 
 /// The A/B view's state.
@@ -377,14 +362,10 @@ fn heat_legend(painter: &egui::Painter, rect: egui::Rect) {
         font.clone(),
         egui::Color32::WHITE,
     );
-    for (k, &(from, color)) in HEAT_BINS.iter().enumerate() {
-        let label = match HEAT_BINS.get(k + 1) {
-            Some(&(next, _)) if next == from + 1 => format!("{from}"),
-            Some(&(next, _)) => format!("{from}-{}", next - 1),
-            None => format!("{from}+"),
-        };
+    for (k, &(from, _)) in HEAT_BINS.iter().enumerate() {
+        let label = heat_label(k);
         let swatch = egui::Rect::from_min_size(at, egui::vec2(14.0, 14.0));
-        painter.rect_filled(swatch, 0.0, color);
+        painter.rect_filled(swatch, 0.0, heat_color(from));
         painter.rect_stroke(
             swatch,
             0.0,

@@ -39,30 +39,49 @@ pub struct BenchArgs {
     /// pixel's object and depth; the GPU's frame is held to it within 1/255 by the tests.
     #[arg(long)]
     pub accuracy: bool,
+    /// With the accuracy figures, write where the frame differs from the ground truth as a PNG:
+    /// each pixel's largest channel difference in the A/B view's heat colours (full inside
+    /// the objects, dimmed on the outline, black on the background), a legend below.
+    #[arg(long, value_name = "PNG")]
+    pub error_map: Option<PathBuf>,
 }
 
 /// The tessellation level of the speed peer's method (freeglut's teapot, `glutSolidTeapot`).
 const PEER_LEVEL: u32 = 7;
 
 /// The interior and outline RMS of `scene` and of the peer's method against the ground truth
-/// at `width` × `height`, in 8-bit steps, as one line.
-fn accuracy(scene: &crate::scene::Scene, width: u32, height: u32) -> String {
+/// at `width` × `height`, in 8-bit steps, as one line; the scene's error map written to
+/// `error_map` where given.
+fn accuracy(
+    scene: &crate::scene::Scene,
+    width: u32,
+    height: u32,
+    error_map: Option<&std::path::Path>,
+) -> anyhow::Result<String> {
     use crate::analysis::chart::{Method, configure};
     use crate::analysis::{ground_truth, measure};
     let truth = ground_truth(scene, width, height);
-    let error =
-        |scene: &crate::scene::Scene| measure(&cpu_render(scene, width, height, SphereMode::Tessellated), &truth);
-    let own = error(scene);
+    let render = |scene: &crate::scene::Scene| cpu_render(scene, width, height, SphereMode::Tessellated);
+    let own_frame = render(scene);
+    let own = measure(&own_frame, &truth);
+    let written = match error_map {
+        Some(path) => {
+            let map = crate::analysis::error::error_map(&own_frame, &truth);
+            crate::io::write_png(&image::DynamicImage::ImageRgb8(map).to_rgba8(), path)?;
+            format!("; error map written to {}", path.display())
+        }
+        None => String::new(),
+    };
     let peer_method = Method {
         model: scene.model,
         shading: crate::scene::ShadingFrequency::Vertex,
         normals: crate::geometry::NormalMethod::Gradient,
     };
-    let peer = error(&configure(scene, peer_method, Some(PEER_LEVEL)));
-    format!(
-        " error: interior RMS {:.3} (max {}) outline RMS {:.2} over {} and {} pixels; per vertex at level {PEER_LEVEL} (the peer's method): interior RMS {:.3} outline RMS {:.2}",
+    let peer = measure(&render(&configure(scene, peer_method, Some(PEER_LEVEL))), &truth);
+    Ok(format!(
+        " error: interior RMS {:.3} (max {}) outline RMS {:.2} over {} and {} pixels; per vertex at level {PEER_LEVEL} (the peer's method): interior RMS {:.3} outline RMS {:.2}{written}",
         own.rmse, own.max, own.silhouette_rmse, own.pixels, own.silhouette_pixels, peer.rmse, peer.silhouette_rmse
-    )
+    ))
 }
 
 /// Frames after which the soak's resident memory is first read (caches and pipelines made).
@@ -150,8 +169,8 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
         ),
         (true, ..) => format!(" soak: resident memory unknown (fewer than {SOAK_WARM_UP_FRAMES} frames, or no /proc)"),
     };
-    let accuracy = if args.accuracy {
-        accuracy(&scene, width, height)
+    let accuracy = if args.accuracy || args.error_map.is_some() {
+        accuracy(&scene, width, height, args.error_map.as_deref())?
     } else {
         String::new()
     };
