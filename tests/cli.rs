@@ -691,12 +691,9 @@ fn number_after(text: &str, key: &str) -> f64 {
         .unwrap_or_else(|_| panic!("a number after {key:?} in {text}"))
 }
 
-/// `bench --accuracy` reports the frame's error against the ground truth and the peer's
-/// method's beside it: exact normals per fragment are far more accurate inside than per-vertex
-/// shading at freeglut's level 7.
-#[test]
-fn bench_accuracy_reports_the_error_beside_the_peers_method() {
-    let output = binary()
+/// One CPU frame of `bench scenes/teapot.toml` at 96x96 with `extra` flags.
+fn bench_teapot_at_96(extra: &[&std::ffi::OsStr]) -> std::process::Output {
+    binary()
         .args([
             "bench",
             "scenes/teapot.toml",
@@ -706,10 +703,18 @@ fn bench_accuracy_reports_the_error_beside_the_peers_method() {
             "1",
             "--size",
             "96x96",
-            "--accuracy",
         ])
+        .args(extra)
         .output()
-        .expect("runs");
+        .expect("runs")
+}
+
+/// `bench --accuracy` reports the frame's error against the ground truth and the peer's
+/// method's beside it: exact normals per fragment are far more accurate inside than per-vertex
+/// shading at freeglut's level 7.
+#[test]
+fn bench_accuracy_reports_the_error_beside_the_peers_method() {
+    let output = bench_teapot_at_96(&["--accuracy".as_ref()]);
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(
         output.status.success(),
@@ -728,23 +733,7 @@ fn bench_accuracy_reports_the_error_beside_the_peers_method() {
 fn bench_error_map_shows_the_objects_and_their_errors() {
     let dir = scratch("error-map");
     let path = dir.join("map.png");
-    let run = |path: &Path| {
-        binary()
-            .args([
-                "bench",
-                "scenes/teapot.toml",
-                "--backend",
-                "cpu",
-                "--frames",
-                "1",
-                "--size",
-                "96x96",
-            ])
-            .arg("--error-map")
-            .arg(path)
-            .output()
-            .expect("runs")
-    };
+    let run = |path: &Path| bench_teapot_at_96(&["--error-map".as_ref(), path.as_os_str()]);
     let output = run(&path);
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(
