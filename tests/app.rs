@@ -567,6 +567,53 @@ fn the_difference_view_shows_where_phong_and_blinn_differ() {
     assert!(lit > 2000, "the wipe shows the lit objects: {lit} pixels");
 }
 
+/// "B: ground truth" after another B: B becomes A's exact picture at once, though A did not
+/// change, and against the default exact per-fragment shading |A − B| is black inside the
+/// objects (their outlines differ by MSAA's smoothing); swapping is off.
+#[test]
+fn the_ground_truth_as_b_differs_from_exact_shading_only_on_the_outline() {
+    use shading_explorer::app::{AbMode, BSource};
+    let Some(mut harness) = harness() else { return };
+    {
+        let app = harness.state_mut();
+        app.ab.source = BSource::SwitchedModel;
+        app.ab.mode = AbMode::Difference;
+    }
+    settle_ab(&mut harness);
+    harness.get_by_label("B: ground truth").click();
+    harness.run();
+    assert_eq!(harness.state().ab.source, BSource::Truth);
+    settle_ab(&mut harness);
+    let rect = harness
+        .state()
+        .viewport
+        .as_ref()
+        .and_then(Viewport::rect)
+        .expect("laid out");
+    let image = harness.render().expect("the harness renders");
+    keep_screenshot(&image, "app-difference-truth.png");
+    let inside = |x: u32, y: u32| {
+        let p = egui::pos2(x as f32, y as f32);
+        rect.contains(p) && p.y > rect.min.y + 30.0 && p.y < rect.max.y - 60.0
+    };
+    let (mut black, mut coloured) = (0, 0);
+    for (x, y, p) in image.enumerate_pixels() {
+        if inside(x, y) {
+            black += usize::from(p.0 == [0, 0, 0, 255]);
+            coloured += usize::from(p.0 != [0, 0, 0, 255]);
+        }
+    }
+    assert!(
+        black > 20 * coloured && coloured > 0,
+        "{black} black, {coloured} coloured"
+    );
+    let swap = harness.get_by_label("swap");
+    assert!(
+        egui_kittest::kittest::NodeT::accesskit_node(&swap).is_disabled(),
+        "the truth cannot be swapped into A"
+    );
+}
+
 #[test]
 fn snapshot_as_b_then_swap_exchanges_a_and_b() {
     use shading_explorer::app::{AbMode, BSource};

@@ -20,6 +20,8 @@ pub enum BSource {
     SwitchedModel,
     /// A with per-vertex and per-fragment shading switched.
     SwitchedShading,
+    /// A's ground truth: the exact surfaces, ray-cast on the CPU (`analysis::ground_truth`).
+    Truth,
 }
 
 /// How A and B share the view.
@@ -99,6 +101,7 @@ pub fn b_scene(source: &BSource, a: &Scene) -> Scene {
             },
             ..a.clone()
         },
+        BSource::Truth => a.clone(),
     }
 }
 
@@ -134,7 +137,7 @@ impl AbView {
 
     /// The mode switches and the buttons that set B; "swap" edits `scene` (A).
     pub fn controls(&mut self, ui: &mut egui::Ui, scene: &mut Scene) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("A/B:");
             ui.selectable_value(&mut self.mode, AbMode::Off, "off")
                 .on_hover_text("The scene alone");
@@ -143,6 +146,10 @@ impl AbView {
             ui.selectable_value(&mut self.mode, AbMode::Difference, "|A - B|")
                 .on_hover_text("The largest channel difference per pixel, in 8-bit steps");
             let mut set = |source: BSource, mode: &mut AbMode| {
+                // A new B: the one asked for or on show is no longer it, even where A is unchanged.
+                if self.source != source {
+                    (self.b_for, self.asked, self.shown) = (None, None, None);
+                }
                 self.source = source;
                 if *mode == AbMode::Off {
                     *mode = AbMode::Wipe;
@@ -169,7 +176,23 @@ impl AbView {
             {
                 set(BSource::SwitchedShading, &mut self.mode);
             }
-            if ui.button("swap").on_hover_text("Exchange A and B").clicked() {
+            if ui
+                .button("B: ground truth")
+                .on_hover_text(
+                    "B = A's exact picture: every sphere and patch ray-cast on the CPU, one sample per pixel \
+                     (so with MSAA on the outline differs by A's smoothing); slow on large views",
+                )
+                .clicked()
+            {
+                set(BSource::Truth, &mut self.mode);
+            }
+            let swappable = self.source != BSource::Truth;
+            if ui
+                .add_enabled(swappable, egui::Button::new("swap"))
+                .on_hover_text("Exchange A and B")
+                .on_disabled_hover_text("The ground truth is no scene to edit")
+                .clicked()
+            {
                 self.swap(scene);
             }
         });
@@ -206,6 +229,7 @@ impl AbView {
         let note = if self.current(a) { "" } else { " (drawing…)" };
         let b_label = match self.source {
             BSource::Snapshot(_) => format!("snapshot, {}{note}", describe(&b)),
+            BSource::Truth => format!("ground truth{note}"),
             _ => format!("{}{note}", describe(&b)),
         };
         match self.mode {
@@ -248,6 +272,7 @@ impl AbView {
             scene: Arc::clone(b),
             size,
             samples,
+            truth: self.source == BSource::Truth,
         });
         self.asked = Some((Arc::clone(b), size, samples));
     }

@@ -36,6 +36,9 @@ pub struct Request {
     pub size: [u32; 2],
     /// 1, or 4 for MSAA.
     pub samples: u32,
+    /// The scene's ground truth instead of the renderer's picture (`analysis::ground_truth`,
+    /// on the CPU, one sample per pixel).
+    pub truth: bool,
 }
 
 /// A finished picture and what it cost.
@@ -146,10 +149,14 @@ fn draw_loop(shared: &Shared, context: &GpuContext, repaint: &egui::Context) {
             .or_insert_with(|| Offscreen::with_samples(context.clone(), request.samples));
         let start = Instant::now();
         let [width, height] = request.size;
-        let image = offscreen
-            .render(&request.scene, width, height)
-            .map(|image| egui::ColorImage::from_rgba_unmultiplied([width as usize, height as usize], image.as_raw()))
-            .map_err(|e| e.to_string());
+        let image = if request.truth {
+            Ok(crate::analysis::ground_truth(&request.scene, width, height).to_image())
+        } else {
+            offscreen
+                .render(&request.scene, width, height)
+                .map_err(|e| e.to_string())
+        }
+        .map(|image| egui::ColorImage::from_rgba_unmultiplied([width as usize, height as usize], image.as_raw()));
         let ms = start.elapsed().as_secs_f64() * 1e3;
         let renderer = offscreen.renderer();
         let (frame, _, objects) = renderer.uploaded();

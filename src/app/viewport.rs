@@ -424,6 +424,7 @@ impl Viewport {
                 scene: Arc::clone(scene),
                 size: draft,
                 samples: 1,
+                truth: false,
             });
             self.asked_draft = Some((Arc::clone(scene), size, self.draft_scale));
         }
@@ -442,6 +443,7 @@ impl Viewport {
                 scene: Arc::clone(scene),
                 size,
                 samples: self.full_samples(),
+                truth: false,
             });
             self.asked_full = Some((Arc::clone(scene), size, self.msaa));
         }
