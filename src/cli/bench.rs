@@ -114,6 +114,13 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
     crate::render::check_frame_budget(&scene, args.size.0, args.size.1).map_err(anyhow::Error::msg)?;
     let mut warm_rss = None;
     let (width, height) = args.size;
+    // Before the frames: of the scene as given (a soak changes it), and a map that cannot be
+    // written fails at once rather than after the timing.
+    let accuracy = if args.accuracy || args.error_map.is_some() {
+        accuracy(&scene, width, height, args.error_map.as_deref())?
+    } else {
+        String::new()
+    };
     let mut samples = Vec::with_capacity(args.frames as usize);
     let (triangles, device) = match args.backend {
         Backend::Gpu => {
@@ -168,11 +175,6 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
             end as i64 - warm as i64
         ),
         (true, ..) => format!(" soak: resident memory unknown (fewer than {SOAK_WARM_UP_FRAMES} frames, or no /proc)"),
-    };
-    let accuracy = if args.accuracy || args.error_map.is_some() {
-        accuracy(&scene, width, height, args.error_map.as_deref())?
-    } else {
-        String::new()
     };
     Ok(format!(
         "frames {} size {width}x{height} samples {samples_per_pixel} triangles {triangles} device {device} mean {:.2} ms median {:.2} ms p95 {:.2} ms ({:.0} fps at the median){soak}{accuracy}",
