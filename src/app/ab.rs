@@ -180,7 +180,7 @@ impl AbView {
                 .button("B: ground truth")
                 .on_hover_text(
                     "B = A's exact picture: every sphere and patch ray-cast on the CPU, one sample per pixel \
-                     (so with MSAA on the outline differs by A's smoothing); slow on large views",
+                     (outlines differ where coverage decides, more with MSAA on); slow on large views",
                 )
                 .clicked()
             {
