@@ -52,7 +52,7 @@ pub struct Drawn {
     /// Triangles drawn.
     pub triangles: usize,
     /// The frame uniforms and object uniforms the shaders received (for tests and the label).
-    pub uploaded: (Option<GpuFrame>, Vec<GpuObject>),
+    pub uploaded: Uploaded,
 }
 
 #[derive(Default)]
@@ -127,6 +127,33 @@ impl Drop for Drawer {
     }
 }
 
+/// The uniforms a frame's shaders received: the frame's and the objects'.
+pub type Uploaded = (Option<GpuFrame>, Vec<GpuObject>);
+
+/// The picture `request` asks for, the triangles drawn and the uniforms uploaded: the
+/// renderer's on an offscreen target per sample count, or the ground truth, which the CPU
+/// ray-casts (no triangles, no uniforms, no target).
+fn draw(
+    request: &Request,
+    offscreens: &mut HashMap<u32, Offscreen>,
+    context: &GpuContext,
+) -> (Result<image::RgbaImage, String>, usize, Uploaded) {
+    let [width, height] = request.size;
+    if request.truth {
+        let truth = crate::analysis::ground_truth(&request.scene, width, height).to_image();
+        return (Ok(truth), 0, (None, Vec::new()));
+    }
+    let offscreen = offscreens
+        .entry(request.samples)
+        .or_insert_with(|| Offscreen::with_samples(context.clone(), request.samples));
+    let image = offscreen
+        .render(&request.scene, width, height)
+        .map_err(|e| e.to_string());
+    let renderer = offscreen.renderer();
+    let (frame, _, objects) = renderer.uploaded();
+    (image, renderer.triangle_count(), (frame, objects.to_vec()))
+}
+
 /// Waits for a request, draws it, hands the picture over; until told to stop.
 fn draw_loop(shared: &Shared, context: &GpuContext, repaint: &egui::Context) {
     let mut offscreens: HashMap<u32, Offscreen> = HashMap::new();
@@ -144,28 +171,17 @@ fn draw_loop(shared: &Shared, context: &GpuContext, repaint: &egui::Context) {
                 pending = shared.wake.wait(pending).unwrap_or_else(PoisonError::into_inner);
             }
         };
-        let offscreen = offscreens
-            .entry(request.samples)
-            .or_insert_with(|| Offscreen::with_samples(context.clone(), request.samples));
         let start = Instant::now();
+        let (image, triangles, uploaded) = draw(&request, &mut offscreens, context);
         let [width, height] = request.size;
-        let image = if request.truth {
-            Ok(crate::analysis::ground_truth(&request.scene, width, height).to_image())
-        } else {
-            offscreen
-                .render(&request.scene, width, height)
-                .map_err(|e| e.to_string())
-        }
-        .map(|image| egui::ColorImage::from_rgba_unmultiplied([width as usize, height as usize], image.as_raw()));
-        let ms = start.elapsed().as_secs_f64() * 1e3;
-        let renderer = offscreen.renderer();
-        let (frame, _, objects) = renderer.uploaded();
+        let image = image
+            .map(|image| egui::ColorImage::from_rgba_unmultiplied([width as usize, height as usize], image.as_raw()));
         let drawn = Drawn {
             request,
             image,
-            ms,
-            triangles: renderer.triangle_count(),
-            uploaded: (frame, objects.to_vec()),
+            ms: start.elapsed().as_secs_f64() * 1e3,
+            triangles,
+            uploaded,
         };
         *shared.done.lock().unwrap_or_else(PoisonError::into_inner) = Some(drawn);
         shared.drawing.store(false, Ordering::Release);
