@@ -1,21 +1,34 @@
 //! Ground truth: what an exact renderer would show, per pixel.
 //!
 //! Spheres: the CPU ray-cast with exact normals. Teapots: the Bezier patches themselves, by
-//! ray/patch intersection: a fine tessellation gives each pixel its patch and a starting (u, v),
-//! then Newton's method solves p(u, v) = o + t d on that patch, and the pixel is shaded with the
-//! exact normal from the partials. Where Newton does not converge (grazing silhouette pixels)
+//! ray/patch intersection: a fine tessellation gives each pixel every patch under it (all
+//! layers, not only the nearest) with a starting (u, v), Newton's method solves
+//! p(u, v) = o + t d on each, and the nearest hit is shaded with the exact normal from the
+//! partials, so the patches decide which part is in front where the spout and handle meet
+//! the body, not the tessellation. Where no Newton solve converges (grazing silhouette pixels)
 //! the tessellated value stays; those pixels are silhouettes and are reported apart.
 
 use glam::{Vec2, Vec3};
+use rayon::prelude::*;
 
-use crate::geometry::{TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, patch_point, ray_patch, teapot, teapot_patches};
-use crate::render::cpu::{FrameBuffer, SphereMode, rasterize_attribute, render};
+use crate::geometry::{
+    BicubicPatch, TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, patch_point, ray_patch, teapot, teapot_patches,
+};
+use crate::render::cpu::{FrameBuffer, SphereMode, for_each_fragment, render};
 use crate::render::{View, to_rgba8};
 use crate::scene::{Scene, Shape, Tessellation};
 use crate::shading::shade;
 
 /// Level of the tessellation that seeds the patch intersection.
 const SEED_LEVEL: u32 = 32;
+
+/// A ray's hit on one patch: distance along the ray, the patch and its (u, v).
+#[derive(Clone, Copy)]
+struct Hit {
+    t: f32,
+    patch: usize,
+    uv: Vec2,
+}
 
 /// The ground-truth frame of `scene` at `width` × `height`.
 #[must_use]
@@ -41,36 +54,57 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> FrameBuffer {
         let object_from_world = world_from_object.inverse();
         let normal_matrix = transform.normal_matrix();
         let material = scene.material(index);
-        let seeds = rasterize_attribute(&view, &object_mesh.transformed(&transform), &object_mesh.surface);
-        for y in 0..height {
-            for x in 0..width {
-                let i = (y * width + x) as usize;
-                let (Some(seed), true) = (seeds[i], frame.objects[i] == index as u32) else {
-                    continue;
-                };
-                let patch = (seed.z.round() as usize).min(TEAPOT_PATCH_COUNT - 1);
-                let (origin, direction) = view.ray(x as f32 + 0.5, y as f32 + 0.5);
+        let mut candidates = Vec::new();
+        for_each_fragment(
+            &view,
+            &object_mesh.transformed(&transform),
+            &object_mesh.surface,
+            |i, _, seed| {
+                if frame.objects[i] == index as u32 {
+                    candidates.push((i, seed));
+                }
+            },
+        );
+        let hits: Vec<(usize, Hit)> = candidates
+            .par_iter()
+            .filter_map(|&(i, seed)| {
+                let (x, y) = ((i as u32 % width) as f32 + 0.5, (i as u32 / width) as f32 + 0.5);
+                let (origin, direction) = view.ray(x, y);
                 let o = object_from_world.transform_point3(origin);
                 let d = object_from_world.transform_vector3(direction);
-                let Some(hit) = intersect_patch(&patches[patch], o, d, Vec2::new(seed.x, seed.y)) else {
-                    continue;
-                };
-                let point = patch_point(&patches[patch], hit, TEAPOT_OUTWARD);
-                let position = world_from_object.transform_point3(point.position);
-                let color = scene.displayed(shade(&lighting, &material, position, normal_matrix * point.normal));
-                frame.pixels[i] = to_rgba8(color);
+                let patch = (seed.z.round() as usize).min(TEAPOT_PATCH_COUNT - 1);
+                let (uv, t) = intersect_patch(&patches[patch], o, d, Vec2::new(seed.x, seed.y))?;
+                Some((i, Hit { t, patch, uv }))
+            })
+            .collect();
+        let mut nearest: Vec<Option<Hit>> = vec![None; frame.pixels.len()];
+        for (i, hit) in hits {
+            if nearest[i].is_none_or(|best| hit.t < best.t) {
+                nearest[i] = Some(hit);
             }
+        }
+        for (i, hit) in nearest.into_iter().enumerate() {
+            let Some(hit) = hit else {
+                continue;
+            };
+            let point = patch_point(&patches[hit.patch], hit.uv, TEAPOT_OUTWARD);
+            let position = world_from_object.transform_point3(point.position);
+            let clip = view.clip(position);
+            let color = scene.displayed(shade(&lighting, &material, position, normal_matrix * point.normal));
+            frame.pixels[i] = to_rgba8(color);
+            frame.depth[i] = clip.z / clip.w;
         }
     }
     frame
 }
 
 /// Newton's method on p(u, v) = o + t d from `start` (t starting at the seed's projection on
-/// the ray), 12 steps; the (u, v) of the hit if it converges to 1e-5 inside the patch.
-fn intersect_patch(patch: &crate::geometry::BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<Vec2> {
-    let t = (patch.evaluate(start.x, start.y).p - o).dot(d) / d.length_squared();
-    let o = o + t * d;
-    ray_patch(patch, o, d, start, 12)
-        .filter(|&(uv, t)| (patch.evaluate(uv.x, uv.y).p - (o + t * d)).length() < 1e-5)
-        .map(|(uv, _)| uv)
+/// the ray), 12 steps; the (u, v) and t (along o + t d) of the hit if it converges to 1e-5
+/// inside the patch.
+fn intersect_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<(Vec2, f32)> {
+    let t0 = (patch.evaluate(start.x, start.y).p - o).dot(d) / d.length_squared();
+    let near = o + t0 * d;
+    ray_patch(patch, near, d, start, 12)
+        .filter(|&(uv, t)| (patch.evaluate(uv.x, uv.y).p - (near + t * d)).length() < 1e-5)
+        .map(|(uv, t)| (uv, t0 + t))
 }

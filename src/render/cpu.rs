@@ -413,15 +413,17 @@ impl Band<'_> {
     }
 }
 
-/// Rasterizes a world-space `mesh` carrying one attribute per vertex, and returns per pixel the
-/// perspective-correct interpolated attribute of the nearest triangle (`None` where none is).
-/// The ground truth uses it to find each pixel's patch and (u, v) on the teapot, whose back
-/// faces are culled as the renderers cull them.
-#[must_use]
-pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes: &[Vec3]) -> Vec<Option<Vec3>> {
-    let size = (view.width * view.height) as usize;
-    let mut out = vec![None; size];
-    let mut depth = vec![f32::INFINITY; size];
+/// Rasterizes a world-space `mesh` carrying one attribute per vertex and calls `visit` with
+/// the pixel index, depth and perspective-correct interpolated attribute of every pixel that
+/// every front-facing triangle covers: all layers, not only the nearest. The ground truth uses
+/// it to try each patch under a pixel of the teapot, whose back faces are culled as the
+/// renderers cull them.
+pub fn for_each_fragment(
+    view: &View,
+    mesh: &crate::geometry::Mesh,
+    attributes: &[Vec3],
+    mut visit: impl FnMut(usize, f32, Vec3),
+) {
     for t in mesh.indices.chunks_exact(3) {
         let corners = [0, 1, 2].map(|k| {
             let i = t[k] as usize;
@@ -439,15 +441,16 @@ pub fn rasterize_attribute(view: &View, mesh: &crate::geometry::Mesh, attributes
                 continue;
             };
             s.for_each_pixel(0..view.height, view.width, |x, y, pixel| {
-                let i = (y * view.width + x) as usize;
-                if pixel.depth < depth[i] && (0.0..=1.0).contains(&pixel.depth) {
-                    depth[i] = pixel.depth;
-                    out[i] = Some(pixel.interpolate(|s| s.color));
+                if (0.0..=1.0).contains(&pixel.depth) {
+                    visit(
+                        (y * view.width + x) as usize,
+                        pixel.depth,
+                        pixel.interpolate(|s| s.color),
+                    );
                 }
             });
         }
     }
-    out
 }
 
 #[cfg(test)]
