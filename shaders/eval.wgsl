@@ -25,8 +25,8 @@ fn cs_evaluate(@builtin(global_invocation_id) id: vec3<u32>) {
 @group(0) @binding(5) var<storage, read> s_patches: array<vec4<f32>>;
 
 // Three vec4 per case: o (xyz; w: patch index, −1 for the unit sphere, −2 for a silhouette
-// cap point, o then the eye and d.x its w), d (xyz), seed (xy; for a cap, its
-// vertex is (seed, d.y)).
+// cap point, o then the eye and d.x its w, −3 for the body in front of the handle or spout
+// point o), d (xyz), seed (xy; for a cap, its vertex is (seed, d.y)).
 @group(0) @binding(6) var<storage, read> s_cases: array<vec4<f32>>;
 // Two vec4 per case: the point (w = 0 where the ray misses the sphere or the patch solve
 // fails) and its normal.
@@ -42,7 +42,10 @@ fn cs_exact_point(@builtin(global_invocation_id) id: vec3<u32>) {
     let d = s_cases[3u * i + 1u].xyz;
     let seed = s_cases[3u * i + 2u].xy;
     var found: SurfaceHit;
-    if o.w == -2.0 {
+    if o.w == -3.0 {
+        let body = body_point_in_front(o.xyz, d);
+        found = SurfaceHit(SurfacePoint(body.xyz, vec3<f32>(0.0)), body.w != 0.0);
+    } else if o.w == -2.0 {
         let p = silhouette_cap_point(vec3<f32>(seed, d.y), vec4<f32>(o.xyz, d.x));
         found = SurfaceHit(SurfacePoint(p, p), true);
     } else if o.w < 0.0 {

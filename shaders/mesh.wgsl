@@ -117,20 +117,47 @@ fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
     return vec4<f32>(fragment_colour(u_object.material, in.world_position, in.world_normal), 1.0);
 }
 
-// The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
-// interpolated (u, v), or the interpolated point where that fails (ExactSurface::point in
-// src/render/mod.rs).
-@fragment
-fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
+// The patch point a teapot fragment's view ray hits, refined from the interpolated (u, v),
+// in object space, with the ray's direction there.
+struct TeapotFragment {
+    exact: SurfaceHit,
+    d: vec3<f32>,
+}
+
+fn teapot_fragment(in: FragmentIn) -> TeapotFragment {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
     let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
-    let exact = exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD);
+    return TeapotFragment(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD), d);
+}
+
+// What a teapot fragment shows: the exact point, or the interpolated one where the solve failed.
+fn teapot_colour(in: FragmentIn, exact: SurfaceHit) -> vec4<f32> {
     var point = SurfacePoint(in.world_position, in.world_normal);
     if exact.hit {
         point = to_world_point(exact.point);
     }
     return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
+}
+
+// The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
+// interpolated (u, v), or the interpolated point where that fails (ExactSurface::point in
+// src/render/mod.rs).
+@fragment
+fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
+    return teapot_colour(in, teapot_fragment(in).exact);
+}
+
+// The handle and the spout's root (JOIN_PATCHES), drawn apart so that no other fragment pays
+// for it: as fs_fragment_exact, but a fragment with the body in front of its point is
+// discarded, so the patches decide which is nearer where they meet the body, not the chords.
+@fragment
+fn fs_fragment_exact_join(in: FragmentIn) -> @location(0) vec4<f32> {
+    let fragment = teapot_fragment(in);
+    if fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0 {
+        discard;
+    }
+    return teapot_colour(in, fragment.exact);
 }
 
 // The exact sphere on its silhouette cap (or its UV sphere, from inside): the fragment's view

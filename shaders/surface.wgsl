@@ -200,6 +200,53 @@ fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32
     return SurfaceHit(point_from(at, solved.xy, outward), converged);
 }
 
+// Newton steps a join fragment spends on the body in front of it (JOIN_NEWTON_STEPS in ray.rs).
+const JOIN_NEWTON_STEPS: u32 = 4u;
+// The body's first upper and first lower patch, a quarter turn each (teapot.rs).
+const UPPER_BODY: u32 = 4u;
+const LOWER_BODY: u32 = 8u;
+const HALF_PI: f32 = 1.5707963267948966;
+
+// A body patch and a starting (u, v) on it.
+struct BodySeed {
+    index: u32,
+    uv: vec2<f32>,
+}
+
+// The body patch under p (teapot space) and a starting (u, v): u from p's angle about the
+// body's axis, v from its height between the rows' rims, both read from the patches' corners
+// (body_seed in teapot.rs).
+fn body_seed(p: vec3<f32>) -> BodySeed {
+    let corner = s_patches[UPPER_BODY * 16u].xyz;
+    let quarter = s_patches[UPPER_BODY * 16u + 3u].xyz;
+    let top = corner.y;
+    let middle = s_patches[UPPER_BODY * 16u + 12u].y;
+    let bottom = s_patches[LOWER_BODY * 16u + 12u].y;
+    let q = vec2<f32>(p.x - quarter.x, p.z - corner.z);
+    var turns = atan2(q.y, q.x) / HALF_PI;
+    turns = turns - 4.0 * floor(turns / 4.0);
+    let quadrant = min(floor(turns), 3.0);
+    var first = LOWER_BODY;
+    var v = (middle - p.y) / (middle - bottom);
+    if p.y >= middle {
+        first = UPPER_BODY;
+        v = (top - p.y) / (top - middle);
+    }
+    return BodySeed(first + u32(quadrant), clamp(vec2<f32>(turns - quadrant, v), vec2<f32>(0.0), vec2<f32>(1.0)));
+}
+
+// The body's point on the view ray through p (handle or spout, direction d, teapot space),
+// w = 1 where the body lies in front of p (t < 0 on p + t d) by JOIN_NEWTON_STEPS Newton steps
+// from body_seed, w = 0 where it is behind or not found (body_point_in_front in ray.rs).
+fn body_point_in_front(p: vec3<f32>, d: vec3<f32>) -> vec4<f32> {
+    let seed = body_seed(p);
+    let net = load_net(seed.index);
+    let solved = ray_patch(net, p, d, seed.uv, JOIN_NEWTON_STEPS);
+    let hit = evaluate_partials(net, solved.x, solved.y).p;
+    let in_front = solved.w != 0.0 && solved.z < 0.0 && length(hit - (p + solved.z * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    return vec4<f32>(hit, select(0.0, 1.0, in_front));
+}
+
 // Both roots t0 ≤ t1 of |o + t d| = 1 in xy, z = 0 when they are not real (ray_unit_sphere).
 fn ray_unit_sphere(o: vec3<f32>, d: vec3<f32>) -> vec3<f32> {
     let a = dot(d, d);

@@ -217,6 +217,23 @@ fn auto_level_meets_its_error_bound_on_shipped_scenes() {
 }
 
 #[test]
+fn teapot_joins_are_decided_by_the_patches_not_the_chords() {
+    // At 256x256 the spout meets the body so obliquely that the body's chords, a fraction of a
+    // pixel deep, put the join one pixel off in ten pixels of one column (x = 170): 1.20 steps
+    // RMS, off by 49 at worst, before the handle and spout tested the body in front of them.
+    let scene = shipped("teapot.toml");
+    let (w, h) = (256, 256);
+    let truth = ground_truth(&scene, w, h);
+    let error = measure(&render(&scene, w, h, SphereMode::Tessellated), &truth);
+    assert!(
+        error.rmse <= 0.2 && error.max <= 2,
+        "interior RMS {} (max {}) against the ray/patch truth",
+        error.rmse,
+        error.max
+    );
+}
+
+#[test]
 fn auto_level_sits_on_each_methods_measured_front() {
     let scene = shipped("sphere.toml");
     let mut progress = Vec::new();

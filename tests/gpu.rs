@@ -6,8 +6,9 @@
 
 use glam::Vec3;
 use shading_explorer::geometry::{
-    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, NormalMethod, SurfacePoint, TEAPOT_OUTWARD, exact_patch_point,
-    exact_sphere_point, patch_point, ray_patch, silhouette_cap_point, teapot_patches,
+    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, JOIN_NEWTON_STEPS, JOIN_PATCHES, NormalMethod, SurfacePoint,
+    TEAPOT_OUTWARD, body_point_in_front, body_seed, exact_patch_point, exact_sphere_point, patch_point, ray_patch,
+    silhouette_cap_point, teapot_patches,
 };
 use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
@@ -446,6 +447,12 @@ fn exact_cases(rng: &mut Rng) -> Vec<ExactCase> {
         let q = Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos());
         cases.push(ExactCase::Cap { eye, q });
     }
+    for k in 0..2000 {
+        let patch = JOIN_PATCHES.start + k % JOIN_PATCHES.len();
+        let p = patches[patch].evaluate(rng.range(0.0, 1.0), rng.range(0.0, 1.0)).p;
+        let eye = rng.vec(-1.0, 1.0).normalize_or(Vec3::X) * rng.range(2.0, 6.0);
+        cases.push(ExactCase::Body { p, d: p - eye });
+    }
     cases
 }
 
@@ -460,6 +467,7 @@ fn borderline(case: &ExactCase) -> bool {
             return (closest - 1.0).abs() < 1e-4;
         }
         ExactCase::Cap { .. } => return false,
+        ExactCase::Body { p, d } => return borderline_body(p, d),
         ExactCase::Patch { patch, o, d, seed } => (patch, o, d, seed),
     };
     let patch = &teapot_patches()[patch];
@@ -469,6 +477,22 @@ fn borderline(case: &ExactCase) -> bool {
     let residual = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS)
         .map(|(uv, t)| (patch.evaluate_partials(uv.x, uv.y).p - (o + t * d)).length());
     grazing || residual.is_some_and(|r| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
+}
+
+/// [`borderline`] for the body in front of `p`: a solve that ends within a factor of 2 of the
+/// tolerance, a body point within 1e-4 of `p` (in front or behind is then rounding), or a seed
+/// within 1e-3 of a patch's edge, where lavapipe's `atan2` may pick the patch beside it.
+fn borderline_body(p: Vec3, d: Vec3) -> bool {
+    let (index, seed) = body_seed(p);
+    let near_edge = seed.min_element() < 1e-3 || seed.max_element() > 1.0 - 1e-3;
+    let body = &teapot_patches()[index];
+    let solved = ray_patch(body, p, d, seed, JOIN_NEWTON_STEPS);
+    near_edge
+        || solved.is_some_and(|(uv, t)| {
+            let residual = (body.evaluate_partials(uv.x, uv.y).p - (p + t * d)).length();
+            (t * d).length() < 1e-4
+                || (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&residual)
+        })
 }
 
 /// Largest difference of a unit normal component: the points agree to 1e-5 (measured 4e-7),
@@ -486,6 +510,7 @@ fn exact_surface_shader_matches_geometry() {
     let cases = exact_cases(&mut Rng(0x0dd_ba11_5eed_cafe));
     let gpu = evaluator.exact_points(&context, &cases).expect("GPU evaluation");
     let (mut worst, mut worst_normal, mut worst_cap, mut skipped) = (0.0f32, 0.0f32, 0.0f32, 0);
+    let mut body_in_front = [0; 2];
     for (case, g) in cases.iter().zip(&gpu) {
         let cpu = match *case {
             ExactCase::Sphere { o, d } => exact_sphere_point(o, d),
@@ -496,8 +521,16 @@ fn exact_surface_shader_matches_geometry() {
                 let p = silhouette_cap_point(q, eye);
                 Some(SurfacePoint { position: p, normal: p })
             }
+            ExactCase::Body { p, d } => body_point_in_front(p, d).map(|position| SurfacePoint {
+                position,
+                normal: Vec3::ZERO,
+            }),
         };
-        if let Some(g) = g {
+        let body = matches!(case, ExactCase::Body { .. });
+        if body {
+            body_in_front[usize::from(cpu.is_some())] += 1;
+        }
+        if let (Some(g), false) = (g, body) {
             assert!(g.position.is_finite() && g.normal.is_finite(), "{case:?}: GPU {g:?}");
             assert!(
                 (g.normal.length() - 1.0).abs() < 1e-4,
@@ -529,6 +562,13 @@ fn exact_surface_shader_matches_geometry() {
         }
         worst = worst.max(position);
         worst_normal = worst_normal.max(normal);
+        if body {
+            assert!(
+                position <= 1e-5,
+                "{case:?}: GPU {g:?} against geometry {cpu:?} ({position:e})"
+            );
+            continue;
+        }
         assert!(
             position <= 1e-5 && normal <= NORMAL_TOLERANCE,
             "{case:?}: GPU {g:?} against geometry {cpu:?} (point {position:e}, normal {normal:e})"
@@ -539,8 +579,13 @@ fn exact_surface_shader_matches_geometry() {
         "{skipped} borderline cases of {}",
         cases.len()
     );
+    let [behind, in_front] = body_in_front;
+    assert!(
+        behind > 200 && in_front > 200,
+        "body behind {behind}, in front {in_front}: both must be tried"
+    );
     eprintln!(
-        "{} cases ({skipped} borderline): worst point difference {worst:e}, normal {worst_normal:e}, cap vertex {worst_cap:e}",
+        "{} cases ({skipped} borderline; the body behind {behind}, in front {in_front}): worst point difference {worst:e}, normal {worst_normal:e}, cap vertex {worst_cap:e}",
         cases.len()
     );
 }
@@ -681,6 +726,21 @@ fn compare_with_cpu_anywhere(cpu: &FrameBuffer, image: &image::RgbaImage) {
 fn pixel_difference(cpu: &FrameBuffer, image: &image::RgbaImage, x: u32, y: u32) -> u8 {
     let (c, g) = (cpu.pixel(x, y), image.get_pixel(x, y).0);
     (0..3).map(|k| c[k].abs_diff(g[k])).max().unwrap_or(0)
+}
+
+/// Where the spout meets the body in `scenes/teapot.toml` at 256x256 (ten pixels of column
+/// 170), the GPU's join pipeline hides the spout behind the body as the CPU does: before it,
+/// the chords' depth showed the spout there, up to 95 steps off.
+#[test]
+fn teapot_join_matches_on_gpu_and_cpu() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/teapot.toml");
+    let scene = scene::load(&path).expect("shipped");
+    let cpu = cpu_render(&scene, 256, 256, SphereMode::Tessellated);
+    let image = gpu.render(&scene, 256, 256).expect("GPU render");
+    compare_with_cpu(&cpu, &image, "teapot.toml");
+    let join = (146..=158).map(|y| pixel_difference(&cpu, &image, 170, y)).max();
+    assert!(join <= Some(1), "the join column is off by {join:?}/255");
 }
 
 /// The mesh pipelines specialized for no lights, directional lights only, point lights only, a

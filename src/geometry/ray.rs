@@ -6,7 +6,7 @@
 use glam::{Mat3, Vec2, Vec3};
 
 use super::bezier::inward_sign;
-use super::{BicubicPatch, SurfaceDerivatives, parametric_normal};
+use super::{BicubicPatch, SurfaceDerivatives, body_seed, parametric_normal, teapot_patches};
 
 /// Möller–Trumbore: distance along the ray and barycentrics (u, v) of the hit, if any.
 #[must_use]
@@ -114,6 +114,25 @@ pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, out
     let (uv, t) = ray_patch(patch, o, d, seed.clamp(Vec2::ZERO, Vec2::ONE), FRAGMENT_NEWTON_STEPS)?;
     let at = patch.evaluate_partials(uv.x, uv.y);
     ((at.p - (o + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE).then(|| point_from(&at, uv, outward))
+}
+
+/// Newton steps a join fragment spends on the body in front of it (from a seed read off its
+/// angle and height, farther than the interpolated seed of its own patch).
+pub const JOIN_NEWTON_STEPS: u32 = 4;
+
+/// The body's point on the view ray through `p` (a point of the handle or the spout, direction
+/// `d`, teapot space) where the body lies in front of `p` (nearer the eye, t < 0 on p + t d),
+/// by [`JOIN_NEWTON_STEPS`] Newton steps from [`body_seed`]; `None` where the body is behind
+/// or the solve does not find it. Any point of the surface on the ray in front of `p` hides it,
+/// so a fragment whose point has one is discarded: where the spout and handle meet the body,
+/// the patches decide which is in front, not the chords.
+#[must_use]
+pub fn body_point_in_front(p: Vec3, d: Vec3) -> Option<Vec3> {
+    let (index, seed) = body_seed(p);
+    let body = &teapot_patches()[index];
+    let (uv, t) = ray_patch(body, p, d, seed, JOIN_NEWTON_STEPS)?;
+    let hit = body.evaluate_partials(uv.x, uv.y).p;
+    (t < 0.0 && (hit - (p + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE).then_some(hit)
 }
 
 /// The patch's point and unit normal at `uv` (limit normal at collapsed edges).

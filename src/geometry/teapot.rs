@@ -11,6 +11,130 @@ pub const TEAPOT_PATCH_COUNT: usize = PATCHES.len();
 /// +1 if ∂p/∂u × ∂p/∂v points out of the teapot for this data set's patch order, −1 if in.
 pub const TEAPOT_OUTWARD: f32 = 1.0;
 
+/// The patches whose points may lie behind the body where they meet it, the handle (12–15)
+/// and the spout's root (16, 17): their fragments test the body in front of them
+/// ([`super::body_point_in_front`]), since at the joins the two surfaces meet at so shallow an
+/// angle that the chords' depth cannot tell which is nearer.
+pub const JOIN_PATCHES: std::ops::Range<usize> = 12..18;
+
+/// The body's first upper and first lower patch (4–7 above, 8–11 below, a quarter turn each).
+const UPPER_BODY: usize = 4;
+const LOWER_BODY: usize = 8;
+
+/// How far outside the body (teapot units; it spans 2), beyond its own longest edge, a
+/// triangle of the handle or the spout may lie and still test the body in front of its
+/// fragments: farther out the body's chords are nearer by more than any chord's sag.
+const JOIN_MARGIN: f32 = 0.02;
+
+/// The body's axis (x, z), and the heights of its top rim, of the rim between its upper and
+/// lower patches and of its bottom rim, read from the patches' corners.
+fn body_frame() -> (Vec2, [f32; 3]) {
+    let patches = teapot_patches();
+    let upper = &patches[UPPER_BODY].control;
+    let heights = [upper[0][0].y, upper[3][0].y, patches[LOWER_BODY].control[3][0].y];
+    (Vec2::new(upper[0][3].x, upper[0][0].z), heights)
+}
+
+/// The body patch under the point `p` (teapot space) and a starting (u, v) on it for Newton's
+/// method: u from p's angle about the body's axis (a quarter turn per patch, u running against
+/// Newell's angle), v from its height between the rows' rims. The axis and the heights are
+/// read from the patches' corners, as `body_seed` in `shaders/surface.wgsl` reads them.
+#[must_use]
+pub fn body_seed(p: Vec3) -> (usize, Vec2) {
+    let (axis, [top, middle, bottom]) = body_frame();
+    let q = Vec2::new(p.x, p.z) - axis;
+    let turns = q.y.atan2(q.x) / std::f32::consts::FRAC_PI_2;
+    let turns = turns - 4.0 * (turns / 4.0).floor();
+    let quadrant = turns.floor().min(3.0);
+    let (first, v) = if p.y >= middle {
+        (UPPER_BODY, (top - p.y) / (top - middle))
+    } else {
+        (LOWER_BODY, (middle - p.y) / (middle - bottom))
+    };
+    (
+        first + quadrant as usize,
+        Vec2::new(turns - quadrant, v).clamp(Vec2::ZERO, Vec2::ONE),
+    )
+}
+
+/// The body's profile, (radius about the axis, height) from its top rim down to its bottom
+/// rim, 64 segments along the patches' u = 0 edge. Built once.
+fn body_profile() -> &'static [Vec2] {
+    static PROFILE: std::sync::OnceLock<Vec<Vec2>> = std::sync::OnceLock::new();
+    PROFILE.get_or_init(|| {
+        let (axis, _) = body_frame();
+        let patches = teapot_patches();
+        [UPPER_BODY, LOWER_BODY]
+            .iter()
+            .flat_map(|&index| (0..32).map(move |k| (index, k as f32 / 32.0)))
+            .chain(std::iter::once((LOWER_BODY, 1.0)))
+            .map(|(index, v)| {
+                let p = patches[index].evaluate(0.0, v).p;
+                Vec2::new((Vec2::new(p.x, p.z) - axis).length(), p.y)
+            })
+            .collect()
+    })
+}
+
+/// How far `p` lies outside the body's surface of revolution, across the axis (negative
+/// inside); infinite above or below the body.
+fn distance_outside_body(p: Vec3) -> f32 {
+    let (axis, _) = body_frame();
+    let radial = (Vec2::new(p.x, p.z) - axis).length();
+    body_profile()
+        .windows(2)
+        .find(|w| (w[1].y..=w[0].y).contains(&p.y))
+        .map_or(f32::INFINITY, |w| {
+            let s = (w[0].y - p.y) / (w[0].y - w[1].y).max(f32::MIN_POSITIVE);
+            radial - (w[0].x + s * (w[1].x - w[0].x))
+        })
+}
+
+/// Whether triangle `t` of a teapot `mesh` tests the body in front of its fragments: it lies on
+/// [`JOIN_PATCHES`] with a corner inside the body or within its longest edge and
+/// [`JOIN_MARGIN`] outside.
+pub(super) fn tests_the_body(mesh: &Mesh, t: &[u32]) -> bool {
+    let on_join = mesh
+        .surface
+        .get(t[0] as usize)
+        .is_some_and(|s| JOIN_PATCHES.contains(&(s.z.round() as usize)));
+    let corners = [0, 1, 2].map(|k| mesh.positions[t[k] as usize]);
+    let longest = (0..3)
+        .map(|k| corners[k].distance(corners[(k + 1) % 3]))
+        .fold(0.0, f32::max);
+    on_join
+        && corners
+            .iter()
+            .map(|&p| distance_outside_body(p))
+            .fold(f32::INFINITY, f32::min)
+            <= longest + JOIN_MARGIN
+}
+
+/// Moves the triangles of `mesh` that test the body ([`tests_the_body`]) to the end of its
+/// indices, in their order, so that they are drawn apart in one range ([`join_indices`]).
+fn join_last(mesh: &mut Mesh) {
+    let (mut rest, mut joins) = (Vec::new(), Vec::new());
+    for t in mesh.indices.chunks_exact(3) {
+        if tests_the_body(mesh, t) { &mut joins } else { &mut rest }.extend_from_slice(t);
+    }
+    rest.append(&mut joins);
+    mesh.indices = rest;
+}
+
+/// The indices at the end of `mesh` whose triangles test the body ([`tests_the_body`]): on
+/// the outline mesh, all of them ([`teapot_outline`] puts them last); empty where there are
+/// none or the mesh carries no (u, v, patch) (the facet-normal meshes).
+#[must_use]
+pub fn join_indices(mesh: &Mesh) -> std::ops::Range<usize> {
+    let count = mesh
+        .indices
+        .chunks_exact(3)
+        .rev()
+        .take_while(|t| tests_the_body(mesh, t))
+        .count();
+    mesh.indices.len() - 3 * count..mesh.indices.len()
+}
+
 /// The data's z-up point turned y-up by a proper rotation: (x, y, z) → (x, z, −y).
 fn y_up(p: [f32; 3]) -> Vec3 {
     Vec3::new(p[0], p[2], -p[1])
@@ -55,10 +179,13 @@ pub fn teapot(level: u32) -> Mesh {
 /// The teapot's outline mesh at `level`: each patch cut along u and along v only as finely as
 /// that direction's own curvature asks, so that no chord sags more than the uniform grid's
 /// worst at `level` ([`outline_grids`]). For shading that does not come from the triangles
-/// (exact normals per fragment), where they carry only the outline and the depth.
+/// (exact normals per fragment), where they carry only the outline and the depth. The
+/// triangles that test the body in front of them come last ([`join_indices`]).
 #[must_use]
 pub fn teapot_outline(level: u32) -> Mesh {
-    teapot_with_grids(&outline_grids(level.max(1)))
+    let mut mesh = teapot_with_grids(&outline_grids(level.max(1)));
+    join_last(&mut mesh);
+    mesh
 }
 
 /// Per patch, the segments along u and along v of the outline mesh at `level`, within the

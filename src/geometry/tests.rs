@@ -308,6 +308,80 @@ fn exact_patch_point_finds_the_hit_from_a_chord_seed() {
 }
 
 #[test]
+fn body_seed_finds_the_body_patch_under_its_own_points() {
+    for (index, patch) in teapot_patches().iter().enumerate().take(12).skip(4) {
+        for (u, v) in [(0.1, 0.1), (0.5, 0.5), (0.9, 0.3), (0.3, 0.9)] {
+            let p = patch.evaluate(u, v).p;
+            let (found, seed) = body_seed(p);
+            assert_eq!(found, index, "({u}, {v}) of patch {index}");
+            // u follows the angle closely; v the height, less so along the curved profile.
+            assert!(
+                (seed.x - u).abs() < 0.05 && (seed.y - v).abs() < 0.2,
+                "({u}, {v}) of {index}: {seed}"
+            );
+        }
+    }
+}
+
+#[test]
+fn body_point_in_front_is_found_before_a_point_and_not_behind_it() {
+    let mut found = 0;
+    let tried = 8 * 9;
+    for (index, patch) in teapot_patches().iter().enumerate().take(12).skip(4) {
+        for (u, v) in (1..=3).flat_map(|i| (1..=3).map(move |j| (0.25 * i as f32, 0.25 * j as f32))) {
+            let point = patch_point(patch, glam::Vec2::new(u, v), TEAPOT_OUTWARD);
+            // A view ray 30° off the inward normal, through the body point.
+            let d = -(point.normal + 0.577 * point.normal.any_orthonormal_vector());
+            let behind = point.position + 0.05 * d;
+            assert_eq!(
+                body_point_in_front(point.position - 0.05 * d, d),
+                None,
+                "({u}, {v}) of {index}: the body is behind a point in front of it"
+            );
+            let Some(hit) = body_point_in_front(behind, d) else {
+                continue;
+            };
+            assert!(
+                (hit - point.position).length() < 1e-3,
+                "({u}, {v}) of {index}: found {hit}, the ray enters at {}",
+                point.position
+            );
+            found += 1;
+        }
+    }
+    assert!(found * 10 >= tried * 9, "{found} of {tried} found");
+}
+
+#[test]
+fn outline_mesh_draws_the_triangles_that_test_the_body_last_and_only_them() {
+    for level in [4, 9, 18] {
+        let mesh = teapot_outline(level);
+        let join = join_indices(&mesh);
+        let (mut on_join_patches, mut tested) = (0, 0);
+        for (k, t) in mesh.indices.chunks_exact(3).enumerate() {
+            let patch = mesh.surface[t[0] as usize].z.round() as usize;
+            let in_range = join.contains(&(3 * k));
+            assert_eq!(
+                in_range,
+                teapot::tests_the_body(&mesh, t),
+                "level {level}, triangle {k}"
+            );
+            assert!(
+                !in_range || JOIN_PATCHES.contains(&patch),
+                "level {level}: patch {patch} tests the body"
+            );
+            on_join_patches += usize::from(JOIN_PATCHES.contains(&patch));
+            tested += usize::from(in_range);
+        }
+        eprintln!("level {level}: {tested} of the join patches' {on_join_patches} triangles test the body");
+        assert!(
+            tested > 0 && tested < on_join_patches,
+            "level {level}: {tested} of {on_join_patches}"
+        );
+    }
+}
+
+#[test]
 fn teapot_chord_sag_falls_as_the_square_of_the_level() {
     let sags: Vec<f32> = [4, 8, 16, 32].iter().map(|&l| teapot_chord_sag(l)).collect();
     eprintln!("chord sag at levels 4, 8, 16, 32: {sags:?}");

@@ -376,9 +376,12 @@ impl Band<'_> {
                 ShadingFrequency::Fragment | ShadingFrequency::Normals => {
                     let chord = pixel.interpolate(|s| s.position);
                     let normal = pixel.interpolate(|s| s.normal);
-                    let (position, normal) = match &exact {
+                    let shaded = match &exact {
                         Some(surface) => surface.point(shading.view, chord, pixel.interpolate(|s| s.surface), normal),
-                        None => (chord, normal),
+                        None => Some((chord, normal)),
+                    };
+                    let Some((position, normal)) = shaded else {
+                        return;
                     };
                     shading.fragment_colour(material, position, normal)
                 }

@@ -22,8 +22,8 @@ pub use view::View;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
-    Mesh, NormalMethod, TEAPOT_OUTWARD, cap_sees_sphere, exact_patch_point, plane, silhouette_cap,
-    silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline, teapot_patches,
+    JOIN_PATCHES, Mesh, NormalMethod, TEAPOT_OUTWARD, body_point_in_front, cap_sees_sphere, exact_patch_point, plane,
+    silhouette_cap, silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline, teapot_patches,
 };
 use crate::scene::{Scene, Shape};
 use crate::shading::Material;
@@ -158,19 +158,26 @@ impl ExactSurface {
     /// The world point and normal to shade where the view ray through the mesh point `chord`
     /// (world space) meets the surface: the sphere by ray/sphere, the teapot's patch refined
     /// from the interpolated (u, v, patch) `surface`, or where that solve fails the chord point
-    /// and the interpolated `normal`. See [`sphere_fragment_point`] and [`exact_patch_point`].
+    /// and the interpolated `normal`; `None` where the fragment is hidden, a point of the handle
+    /// or the spout with the body in front of it. See [`sphere_fragment_point`],
+    /// [`exact_patch_point`] and [`body_point_in_front`].
     #[must_use]
-    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3, normal: Vec3) -> (Vec3, Vec3) {
+    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3, normal: Vec3) -> Option<(Vec3, Vec3)> {
         let o = self.object_from_world.transform_point3(chord);
         let d = self.object_from_world.transform_vector3(view.ray_direction(chord));
         let point = match self.shape {
             Shape::Sphere => sphere_fragment_point(o, d),
             Shape::Teapot => {
                 let patches = teapot_patches();
-                let patch = &patches[(surface.z.round().max(0.0) as usize).min(patches.len() - 1)];
-                match exact_patch_point(patch, o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD) {
+                let index = (surface.z.round().max(0.0) as usize).min(patches.len() - 1);
+                match exact_patch_point(&patches[index], o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD) {
+                    Some(point)
+                        if JOIN_PATCHES.contains(&index) && body_point_in_front(point.position, d).is_some() =>
+                    {
+                        return None;
+                    }
                     Some(point) => point,
-                    None => return (chord, normal),
+                    None => return Some((chord, normal)),
                 }
             }
             Shape::Plane => crate::geometry::SurfacePoint {
@@ -178,9 +185,9 @@ impl ExactSurface {
                 normal: crate::geometry::plane_normal(),
             },
         };
-        (
+        Some((
             self.world_from_object.transform_point3(point.position),
             self.normal_matrix * point.normal,
-        )
+        ))
     }
 }

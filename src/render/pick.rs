@@ -42,7 +42,7 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
     }
     let (_, index, point, normal, surface) = best?;
     let (position, normal) = match ExactSurface::of(scene, index) {
-        Some(exact) => exact.point(view, point, surface, normal),
+        Some(exact) => exact.point(view, point, surface, normal).unwrap_or((point, normal)),
         None => (point, normal),
     };
     Some((index, position, normal))

@@ -39,6 +39,15 @@ pub enum ExactCase {
         /// Interpolated (u, v).
         seed: Vec2,
     },
+    /// A point of the handle or the spout and a view direction through it
+    /// ([`crate::geometry::body_point_in_front`]): a hit where the body lies in front, at the
+    /// body's point, with a zero normal.
+    Body {
+        /// The point.
+        p: Vec3,
+        /// View direction.
+        d: Vec3,
+    },
     /// A vertex of the sphere's silhouette cap ([`crate::geometry::silhouette_cap_point`]),
     /// always a hit, with n = p.
     Cap {
@@ -91,8 +100,9 @@ impl Evaluator {
     }
 
     /// The exact point and normal of each case, as `fs_fragment_exact` and `fs_sphere_exact`
-    /// find them and `vs_sphere_cap` places a cap vertex (`None` where the ray misses the
-    /// sphere or the patch solve fails).
+    /// find them, `vs_sphere_cap` places a cap vertex and `fs_fragment_exact_join` finds the
+    /// body in front (`None` where the ray misses the sphere, the patch solve fails or the body
+    /// is not in front).
     pub fn exact_points(
         &self,
         context: &GpuContext,
@@ -104,6 +114,7 @@ impl Evaluator {
                 let (o, d, w, seed) = match *case {
                     ExactCase::Sphere { o, d } => (o, d, -1.0, Vec2::ZERO),
                     ExactCase::Patch { patch, o, d, seed } => (o, d, patch as f32, seed),
+                    ExactCase::Body { p, d } => (p, d, -3.0, Vec2::ZERO),
                     ExactCase::Cap { eye, q } => (eye.truncate(), Vec3::new(eye.w, q.z, 0.0), -2.0, q.truncate()),
                 };
                 [

@@ -11,10 +11,11 @@ mod offscreen;
 pub use offscreen::Offscreen;
 
 use std::collections::HashMap;
+use std::ops::Range;
 
 use wgpu::util::DeviceExt as _;
 
-use crate::geometry::{Mesh, NormalMethod};
+use crate::geometry::{Mesh, NormalMethod, join_indices};
 use crate::render::{View, object_in_view, object_mesh, outline_only, silhouette_cap_eye, tessellation_level};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFlags, GpuFrame, GpuLight, GpuObject};
@@ -167,6 +168,8 @@ struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    /// The indices on the teapot's [`crate::geometry::JOIN_PATCHES`] (empty for other shapes).
+    join: Range<u32>,
     last_used: u64,
 }
 
@@ -290,8 +293,9 @@ pub struct MeshRenderer {
     patches: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
-    /// The mesh, the object index and the pipeline of each draw of the last prepared frame.
-    draws: Vec<(MeshKey, usize, Specialization)>,
+    /// The mesh, the object index, the pipeline and the indices of each draw of the last
+    /// prepared frame.
+    draws: Vec<(MeshKey, usize, Specialization, Range<u32>)>,
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
     background: wgpu::Color,
@@ -466,7 +470,7 @@ impl MeshRenderer {
             let mesh = self
                 .meshes
                 .entry(key)
-                .or_insert_with(|| upload_mesh(device, &object_mesh(scene, index, level, key.cap)));
+                .or_insert_with(|| upload_mesh(device, &object_mesh(scene, index, level, key.cap), key.shape));
             mesh.last_used = frame_number;
             self.triangles += mesh.index_count as usize / 3;
             let surface = match (scene.shading, object.normals, object.shape) {
@@ -481,11 +485,15 @@ impl MeshRenderer {
                 surface,
                 front_faces_only: object.shape.front_faces_only(),
             };
-            let (module, layout, format, samples) = (&self.module, &self.pipeline_layout, self.format, self.samples);
-            self.pipelines
-                .entry(specialization)
-                .or_insert_with_key(|key| build_pipeline(device, module, layout, format, samples, key));
-            self.draws.push((key, index, specialization));
+            let (count, join) = (mesh.index_count, mesh.join.clone());
+            for (specialization, indices) in split_at_joins(specialization, count, join) {
+                let (module, layout, format, samples) =
+                    (&self.module, &self.pipeline_layout, self.format, self.samples);
+                self.pipelines
+                    .entry(specialization)
+                    .or_insert_with_key(|key| build_pipeline(device, module, layout, format, samples, key));
+                self.draws.push((key, index, specialization, indices));
+            }
         }
         let frame_number = self.frame_number;
         self.meshes
@@ -500,7 +508,7 @@ impl MeshRenderer {
         // that share a mesh or a pipeline share it, bound again only when it changes.
         let mut bound: Option<&MeshKey> = None;
         let mut bound_pipeline: Option<&Specialization> = None;
-        for (key, index, specialization) in &self.draws {
+        for (key, index, specialization, indices) in &self.draws {
             let (Some(mesh), Some(pipeline)) = (self.meshes.get(key), self.pipelines.get(specialization)) else {
                 continue;
             };
@@ -514,7 +522,7 @@ impl MeshRenderer {
                 bound = Some(key);
             }
             pass.set_bind_group(0, &self.bind_group, &[self.objects.offset(*index)]);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            pass.draw_indexed(indices.clone(), 0, 0..1);
         }
     }
 }
@@ -531,6 +539,32 @@ enum Surface {
     ExactSphereCap,
     /// The exact teapot patch, by ray/patch Newton steps (`fs_fragment_exact`).
     ExactTeapot,
+    /// The exact teapot patch on the handle and the spout's root, hidden where the body is in
+    /// front (`fs_fragment_exact_join`).
+    ExactTeapotJoin,
+}
+
+/// The draws of a mesh of `count` indices with `specialization`: one, or for the exact teapot
+/// three, its `join` indices with the pipeline that tests the body in front
+/// ([`Surface::ExactTeapotJoin`]) and the rest with the one that does not, so that no other
+/// fragment pays for the test.
+fn split_at_joins(
+    specialization: Specialization,
+    count: u32,
+    join: Range<u32>,
+) -> impl Iterator<Item = (Specialization, Range<u32>)> {
+    let joined = Specialization {
+        surface: Surface::ExactTeapotJoin,
+        ..specialization
+    };
+    let (before, on_join, after) = if specialization.surface == Surface::ExactTeapot {
+        (0..join.start, join.clone(), join.end..count)
+    } else {
+        (0..count, 0..0, 0..0)
+    };
+    [(specialization, before), (joined, on_join), (specialization, after)]
+        .into_iter()
+        .filter(|(_, indices)| !indices.is_empty())
 }
 
 /// The override constants of `lighting.wgsl` a mesh pipeline for a scene is built with: the
@@ -609,6 +643,7 @@ fn build_pipeline(
         (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_exact"),
         (_, Surface::ExactSphereCap) => ("vs_sphere_cap", "fs_sphere_exact"),
         (_, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
+        (_, Surface::ExactTeapotJoin) => ("vs_fragment_lit", "fs_fragment_exact_join"),
     };
     let normals_view = if key.frequency == ShadingFrequency::Normals {
         1.0
@@ -660,7 +695,7 @@ fn build_pipeline(
     })
 }
 
-fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
+fn upload_mesh(device: &wgpu::Device, mesh: &Mesh, shape: Shape) -> GpuMesh {
     let vertices: Vec<[f32; 9]> = mesh
         .positions
         .iter()
@@ -683,6 +718,13 @@ fn upload_mesh(device: &wgpu::Device, mesh: &Mesh) -> GpuMesh {
             usage: wgpu::BufferUsages::INDEX,
         }),
         index_count: mesh.indices.len() as u32,
+        join: match shape {
+            Shape::Teapot => {
+                let join = join_indices(mesh);
+                join.start as u32..join.end as u32
+            }
+            _ => 0..0,
+        },
         last_used: 0,
     }
 }
