@@ -234,6 +234,27 @@ fn teapot_joins_are_decided_by_the_patches_not_the_chords() {
 }
 
 #[test]
+fn picking_at_a_join_finds_the_part_in_front() {
+    // At (170, 150) the body lies 0.0003 units in front of the spout along the view ray, and
+    // the spout's chord in front of the body's: the pick skips the hidden spout, as the
+    // renderers do, and finds the truth's point (its depth to 1e-5).
+    let scene = shipped("teapot.toml");
+    let (w, h) = (256, 256);
+    let truth = ground_truth(&scene, w, h);
+    let view = shading_explorer::render::View::new(&scene, w, h);
+    let (object, position, _) =
+        shading_explorer::render::pick(&scene, &view, 170.5, 150.5).expect("the teapot is there");
+    let clip = view.clip(position);
+    let depth = truth.depth[(150 * w + 170) as usize];
+    assert_eq!(object, 0);
+    assert!(
+        (clip.z / clip.w - depth).abs() < 1e-5,
+        "picked depth {} against the truth's {depth}",
+        clip.z / clip.w
+    );
+}
+
+#[test]
 fn auto_level_sits_on_each_methods_measured_front() {
     let scene = shipped("sphere.toml");
     let mut progress = Vec::new();

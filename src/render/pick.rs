@@ -12,7 +12,7 @@ use crate::scene::Scene;
 #[must_use]
 pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
     let (origin, direction) = view.ray(x, y);
-    let mut best: Option<(f32, usize, Vec3, Vec3, Vec3)> = None;
+    let mut hits: Vec<(f32, usize, Vec3, Vec3, Vec3)> = Vec::new();
     for object in draw_objects(scene, view) {
         let mesh = &object.mesh;
         let front_faces_only = scene.objects[object.index].shape.front_faces_only();
@@ -26,24 +26,26 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
             let Some((distance, u, v)) = ray_triangle(origin, direction, corners) else {
                 continue;
             };
-            if best.is_none_or(|(d, ..)| distance < d) {
-                let weights = [1.0 - u - v, u, v];
-                let blend = |values: &[Vec3]| {
-                    [a, b, c]
-                        .iter()
-                        .zip(weights)
-                        .map(|(&i, w)| w * values.get(i).copied().unwrap_or(Vec3::ZERO))
-                        .sum::<Vec3>()
-                };
-                let (normal, surface) = (blend(&mesh.normals), blend(&mesh.surface));
-                best = Some((distance, object.index, origin + distance * direction, normal, surface));
-            }
+            let weights = [1.0 - u - v, u, v];
+            let blend = |values: &[Vec3]| {
+                [a, b, c]
+                    .iter()
+                    .zip(weights)
+                    .map(|(&i, w)| w * values.get(i).copied().unwrap_or(Vec3::ZERO))
+                    .sum::<Vec3>()
+            };
+            let (normal, surface) = (blend(&mesh.normals), blend(&mesh.surface));
+            hits.push((distance, object.index, origin + distance * direction, normal, surface));
         }
     }
-    let (_, index, point, normal, surface) = best?;
-    let (position, normal) = match ExactSurface::of(scene, index) {
-        Some(exact) => exact.point(view, point, surface, normal).unwrap_or((point, normal)),
-        None => (point, normal),
-    };
-    Some((index, position, normal))
+    // Nearest first; a fragment the renderers discard (the handle or the spout behind the
+    // body, `ExactSurface::point`) gives way to the next hit, as it does on screen.
+    hits.sort_by(|a, b| a.0.total_cmp(&b.0));
+    hits.into_iter().find_map(|(_, index, point, normal, surface)| {
+        let (position, normal) = match ExactSurface::of(scene, index) {
+            Some(exact) => exact.point(view, point, surface, normal)?,
+            None => (point, normal),
+        };
+        Some((index, position, normal))
+    })
 }
