@@ -148,8 +148,8 @@ fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     return teapot_colour(in, teapot_fragment(in).exact);
 }
 
-// The handle and the spout's root (JOIN_PATCHES), drawn apart so that no other fragment pays
-// for it: as fs_fragment_exact, but a fragment with the body in front of its point is
+// The triangles of the handle and the spout's root near the body (join_indices in
+// teapot.rs), drawn apart so that no other fragment pays for it: as fs_fragment_exact, but a fragment with the body in front of its point is
 // discarded, so the patches decide which is nearer where they meet the body, not the chords.
 @fragment
 fn fs_fragment_exact_join(in: FragmentIn) -> @location(0) vec4<f32> {

@@ -539,8 +539,9 @@ enum Surface {
     ExactSphereCap,
     /// The exact teapot patch, by ray/patch Newton steps (`fs_fragment_exact`).
     ExactTeapot,
-    /// The exact teapot patch on the handle and the spout's root, hidden where the body is in
-    /// front (`fs_fragment_exact_join`).
+    /// The exact teapot patch on the handle's and the spout root's triangles near the body
+    /// ([`crate::geometry::join_indices`]), hidden where the body is in front
+    /// (`fs_fragment_exact_join`).
     ExactTeapotJoin,
 }
 
