@@ -13,6 +13,8 @@ struct Object {
     // The eye in the object's space: w = 1 the eye point, w = 0 the direction toward a viewer
     // at infinity (View::eye_in).
     eye: vec4<f32>,
+    // x: how far vs_join moves a join triangle's vertices toward the eye (join_shift).
+    join_shift: vec4<f32>,
     material: Material,
 }
 
@@ -103,6 +105,32 @@ fn vs_fragment_lit(vertex: VertexIn) -> FragmentIn {
 fn vs_sphere_cap(vertex: VertexIn) -> FragmentIn {
     let p = silhouette_cap_point(vertex.position, u_object.eye);
     return to_world(VertexIn(p, p, vertex.surface));
+}
+
+// The object-space point p moved `shift` toward the eye along its view ray: where it lands on
+// screen stays, only its depth comes nearer (join_moved in src/render/mod.rs).
+fn join_moved(p: vec3<f32>, eye: vec4<f32>, shift: f32) -> vec3<f32> {
+    var toward_eye = eye.xyz;
+    if eye.w == 1.0 {
+        toward_eye = eye.xyz - p;
+    }
+    let n = safe_normalize(toward_eye);
+    return p + shift * select(vec3<f32>(0.0), n.xyz, n.w != 0.0);
+}
+
+// The join triangles (fs_fragment_exact_join): each vertex's depth taken from the vertex
+// moved toward the eye by the object's join_shift, so that a join fragment wins a near-tie
+// with the body's chords, which lie inside the body, and the body test decides which is in
+// front. Only the depth changes: x, y and w stay those of to_world, so the join triangles
+// cover the pixels their neighbours' shared edges leave, without a crack (join_depth in
+// src/render/mod.rs).
+@vertex
+fn vs_join(vertex: VertexIn) -> FragmentIn {
+    var out = to_world(vertex);
+    let moved = join_moved(vertex.position, u_object.eye, u_object.join_shift.x);
+    let nearer = u_frame.clip_from_world * (u_object.world_from_object * vec4<f32>(moved, 1.0));
+    out.clip.z = nearer.z / nearer.w * out.clip.w;
+    return out;
 }
 
 @vertex

@@ -234,6 +234,26 @@ fn teapot_joins_are_decided_by_the_patches_not_the_chords() {
 }
 
 #[test]
+fn a_join_seen_from_the_spouts_side_is_decided_by_the_patches_too() {
+    // From this eye the spout is nearer than the body in a few pixels of its join while its
+    // chords lie behind the body's: 0.40 steps RMS (max 47) until the join triangles took
+    // their depth from vertices moved toward the eye (render::join_depth).
+    let mut scene = shipped("teapot.toml");
+    scene.camera.eye = Vec3::new(2.8, 0.4, 2.0);
+    let (w, h) = (400, 300);
+    let error = measure(
+        &render(&scene, w, h, SphereMode::Tessellated),
+        &ground_truth(&scene, w, h),
+    );
+    assert!(
+        error.rmse <= 0.05 && error.max <= 2,
+        "interior RMS {} (max {})",
+        error.rmse,
+        error.max
+    );
+}
+
+#[test]
 fn picking_at_a_join_finds_the_part_in_front() {
     // At (170, 150) the body lies 0.0003 units in front of the spout along the view ray, and
     // the spout's chord in front of the body's: the pick skips the hidden spout, as the

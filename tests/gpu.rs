@@ -246,6 +246,11 @@ fn gpu_layout_matches_wgsl() {
                 ),
                 ("eye", offset_of!(GpuObject, eye), mirrored_type(&object.eye)),
                 (
+                    "join_shift",
+                    offset_of!(GpuObject, join_shift),
+                    mirrored_type(&object.join_shift),
+                ),
+                (
                     "material",
                     offset_of!(GpuObject, material),
                     mirrored_type(&object.material),

@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 
-use super::{DrawObject, ExactSurface, View, draw_objects, to_rgba8};
+use super::{DrawObject, ExactSurface, View, draw_objects, join_depth, to_rgba8};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use crate::shading::{Lighting, Material, shade};
 
@@ -237,8 +237,16 @@ fn screen_triangles(
             })
             .collect();
         let front_faces_only = scene.objects[object.index].shape.front_faces_only();
-        for t in mesh.indices.chunks_exact(3) {
-            let corners = [0, 1, 2].map(|k| vertices[t[k] as usize]);
+        let moved = |v: ClipVertex, i: usize| ClipVertex {
+            clip: join_depth(v.clip, view.clip(object.join_positions[i])),
+            ..v
+        };
+        for (k, t) in mesh.indices.chunks_exact(3).enumerate() {
+            let on_join = object.join.contains(&(3 * k));
+            let corners = [0, 1, 2].map(|c| {
+                let i = t[c] as usize;
+                if on_join { moved(vertices[i], i) } else { vertices[i] }
+            });
             for triangle in clip_near(corners) {
                 if let Some(s) = to_screen(&triangle, view, object.index as u32, front_faces_only) {
                     out.push(s);

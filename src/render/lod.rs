@@ -86,10 +86,22 @@ const SAG_REFERENCE_LEVEL: u32 = 8;
 /// and spout's tight bends, which a model of the body alone misses (that model asked for level 5
 /// on the plate at 1280x720, and the handles showed their chords).
 fn teapot_outline_level(pixels_per_unit: f32) -> i64 {
-    static SAG: std::sync::OnceLock<f32> = std::sync::OnceLock::new();
-    let sag = *SAG.get_or_init(|| teapot_chord_sag(SAG_REFERENCE_LEVEL));
-    let level = SAG_REFERENCE_LEVEL as f32 * (sag * pixels_per_unit / 0.5).sqrt();
+    let level = SAG_REFERENCE_LEVEL as f32 * (reference_sag() * pixels_per_unit / 0.5).sqrt();
     (level.ceil() as i64).max(4)
+}
+
+/// The teapot's largest chord sag at [`SAG_REFERENCE_LEVEL`], measured once.
+fn reference_sag() -> f32 {
+    static SAG: std::sync::OnceLock<f32> = std::sync::OnceLock::new();
+    *SAG.get_or_init(|| teapot_chord_sag(SAG_REFERENCE_LEVEL))
+}
+
+/// The teapot's largest chord sag at `level` (its own units), from the one measured at
+/// [`SAG_REFERENCE_LEVEL`] and its 1/level² fall: what the outline mesh's chords may lie inside
+/// the surface.
+#[must_use]
+pub fn teapot_level_sag(level: u32) -> f32 {
+    reference_sag() * (SAG_REFERENCE_LEVEL as f32 / level.max(1) as f32).powi(2)
 }
 
 /// Fitted constant of the per-vertex rule (RMS 0.7 step).

@@ -13,7 +13,9 @@ mod timing;
 mod view;
 
 pub use cull::{in_view, object_in_view};
-pub use lod::{MAX_FRAME_TRIANGLES, auto_bands, check_frame_budget, tessellation_level, triangle_estimate};
+pub use lod::{
+    MAX_FRAME_TRIANGLES, auto_bands, check_frame_budget, teapot_level_sag, tessellation_level, triangle_estimate,
+};
 pub use pick::pick;
 pub use quantize::to_rgba8;
 pub use timing::Timing;
@@ -22,8 +24,9 @@ pub use view::View;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
-    JOIN_PATCHES, Mesh, NormalMethod, TEAPOT_OUTWARD, body_point_in_front, cap_sees_sphere, exact_patch_point, plane,
-    silhouette_cap, silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline, teapot_patches,
+    JOIN_PATCHES, Mesh, NormalMethod, TEAPOT_OUTWARD, body_point_in_front, cap_sees_sphere, exact_patch_point,
+    join_indices, plane, silhouette_cap, silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline,
+    teapot_patches,
 };
 use crate::scene::{Scene, Shape};
 use crate::shading::Material;
@@ -96,6 +99,43 @@ pub struct DrawObject {
     pub mesh: Mesh,
     /// Resolved material.
     pub material: Material,
+    /// The indices of the triangles that test the body in front ([`join_indices`]), drawn with
+    /// their vertices at [`DrawObject::join_positions`]; empty for other objects.
+    pub join: std::ops::Range<usize>,
+    /// World-space positions of the mesh's vertices moved toward the eye ([`join_moved`]), for
+    /// the triangles in [`DrawObject::join`]; empty where there are none.
+    pub join_positions: Vec<Vec3>,
+}
+
+/// How far (in the teapot's own units) the vertices of its join triangles move toward the eye
+/// along their view rays: twice the chord sag at `level`, so that a join fragment wins a
+/// near-tie with the body's chords, which lie up to that sag inside the body, and the body
+/// test ([`body_point_in_front`]) decides where the body is truly in front.
+#[must_use]
+pub fn join_shift(level: u32) -> f32 {
+    2.0 * teapot_level_sag(level)
+}
+
+/// The clip position `clip` with the depth of `nearer`, the clip position of the same vertex
+/// moved toward the eye ([`join_moved`]): x, y and w stay, so coverage is the unmoved
+/// triangle's (no crack against its neighbours), and only the depth comes nearer. As `vs_join`
+/// in `shaders/mesh.wgsl`.
+#[must_use]
+pub fn join_depth(clip: Vec4, nearer: Vec4) -> Vec4 {
+    Vec4::new(clip.x, clip.y, nearer.z / nearer.w * clip.w, clip.w)
+}
+
+/// The object-space point `p` moved `shift` toward `eye` (the eye in the object's space: w = 1
+/// a point, w = 0 the direction toward a viewer at infinity) along its view ray: where it
+/// lands on screen stays, only its depth comes nearer. As `join_moved` in `shaders/mesh.wgsl`.
+#[must_use]
+pub fn join_moved(p: Vec3, eye: Vec4, shift: f32) -> Vec3 {
+    let toward_eye = if eye.w == 1.0 {
+        eye.truncate() - p
+    } else {
+        eye.truncate()
+    };
+    p + shift * crate::math::safe_normalize(toward_eye).unwrap_or(Vec3::ZERO)
 }
 
 /// The triangles the CPU renderer draws for `scene` in `view` (the objects in view at their
@@ -119,10 +159,26 @@ pub fn draw_objects(scene: &Scene, view: &View) -> Vec<DrawObject> {
                 Some(eye) => place_cap(mesh, eye),
                 None => mesh,
             };
+            let world_from_object = object.transform().world_from_object();
+            let join = if outline_only(scene, index) {
+                join_indices(&mesh)
+            } else {
+                0..0
+            };
+            let join_positions = if join.is_empty() {
+                Vec::new()
+            } else {
+                let eye = view.eye_in(world_from_object.inverse());
+                let shift = join_shift(level);
+                let moved = |&p: &Vec3| world_from_object.transform_point3(join_moved(p, eye, shift));
+                mesh.positions.iter().map(moved).collect()
+            };
             DrawObject {
                 index,
-                mesh: mesh.transformed_by(object.transform().world_from_object(), object.normal_matrix()),
+                mesh: mesh.transformed_by(world_from_object, object.normal_matrix()),
                 material: scene.material(index),
+                join,
+                join_positions,
             }
         })
         .collect()

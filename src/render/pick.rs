@@ -16,9 +16,15 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
     for object in draw_objects(scene, view) {
         let mesh = &object.mesh;
         let front_faces_only = scene.objects[object.index].shape.front_faces_only();
-        for t in mesh.indices.chunks_exact(3) {
+        for (k, t) in mesh.indices.chunks_exact(3).enumerate() {
             let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
-            let corners = [mesh.positions[a], mesh.positions[b], mesh.positions[c]];
+            // Join triangles are drawn with their vertices moved toward the eye (DrawObject::join).
+            let positions = if object.join.contains(&(3 * k)) {
+                &object.join_positions
+            } else {
+                &mesh.positions
+            };
+            let corners = [positions[a], positions[b], positions[c]];
             let faces_away = (corners[1] - corners[0]).cross(corners[2] - corners[0]).dot(direction) > 0.0;
             if front_faces_only && faces_away {
                 continue;

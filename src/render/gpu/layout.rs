@@ -90,6 +90,9 @@ pub struct GpuObject {
     /// The eye in the object's space: w = 1 the eye point, w = 0 the direction toward a viewer
     /// at infinity ([`crate::render::View::eye_in`]; where a silhouette cap is placed from).
     pub eye: [f32; 4],
+    /// x: how far `vs_join` moves a join triangle's vertices toward the eye, in the object's
+    /// units ([`crate::render::join_shift`]; 0 where the object has none).
+    pub join_shift: [f32; 4],
     /// The object's material.
     pub material: GpuMaterial,
 }
@@ -172,10 +175,10 @@ impl GpuFlags {
 }
 
 impl GpuObject {
-    /// The object's transform, `material` (resolved by the scene) and the eye of `view` in its
-    /// space, as the shader reads them.
+    /// The object's transform, `material` (resolved by the scene), the eye of `view` in its
+    /// space and its join triangles' `join_shift`, as the shader reads them.
     #[must_use]
-    pub fn new(object: &ObjectSpec, material: Material, view: &crate::render::View) -> Self {
+    pub fn new(object: &ObjectSpec, material: Material, view: &crate::render::View, join_shift: f32) -> Self {
         let transform = object.transform();
         let object_from_world = transform.world_from_object().inverse();
         Self {
@@ -183,6 +186,7 @@ impl GpuObject {
             normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
             object_from_world: object_from_world.to_cols_array_2d(),
             eye: view.eye_in(object_from_world).to_array(),
+            join_shift: [join_shift, 0.0, 0.0, 0.0],
             material: GpuMaterial::new(&material),
         }
     }

@@ -16,7 +16,9 @@ use std::ops::Range;
 use wgpu::util::DeviceExt as _;
 
 use crate::geometry::{Mesh, NormalMethod, join_indices};
-use crate::render::{View, object_in_view, object_mesh, outline_only, silhouette_cap_eye, tessellation_level};
+use crate::render::{
+    View, join_shift, object_in_view, object_mesh, outline_only, silhouette_cap_eye, tessellation_level,
+};
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFlags, GpuFrame, GpuLight, GpuObject};
 
@@ -429,8 +431,14 @@ impl MeshRenderer {
         self.scratch_lights
             .extend(scene.lights.iter().map(|l| GpuLight::new(&scene.light(l))));
         self.scratch_objects.clear();
-        self.scratch_objects
-            .extend((0..scene.objects.len()).map(|i| GpuObject::new(&scene.objects[i], scene.material(i), view)));
+        self.scratch_objects.extend((0..scene.objects.len()).map(|i| {
+            let shift = if outline_only(scene, i) {
+                join_shift(tessellation_level(scene, i, view))
+            } else {
+                0.0
+            };
+            GpuObject::new(&scene.objects[i], scene.material(i), view, shift)
+        }));
         let frame = GpuFrame::for_view(scene, view, scene.lights.len());
         if self.frame_contents != Some(frame) {
             queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&frame));
@@ -644,7 +652,7 @@ fn build_pipeline(
         (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_exact"),
         (_, Surface::ExactSphereCap) => ("vs_sphere_cap", "fs_sphere_exact"),
         (_, Surface::ExactTeapot) => ("vs_fragment_lit", "fs_fragment_exact"),
-        (_, Surface::ExactTeapotJoin) => ("vs_fragment_lit", "fs_fragment_exact_join"),
+        (_, Surface::ExactTeapotJoin) => ("vs_join", "fs_fragment_exact_join"),
     };
     let normals_view = if key.frequency == ShadingFrequency::Normals {
         1.0
