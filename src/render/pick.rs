@@ -18,7 +18,8 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
         let front_faces_only = scene.objects[object.index].shape.front_faces_only();
         for (k, t) in mesh.indices.chunks_exact(3).enumerate() {
             let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
-            // Join triangles are drawn with their vertices moved toward the eye (DrawObject::join).
+            // Join triangles are drawn with the depth of their vertices moved toward the eye
+            // (DrawObject::join): the moved triangle has the same footprint, and its distance.
             let positions = if object.join.contains(&(3 * k)) {
                 &object.join_positions
             } else {
