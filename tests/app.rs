@@ -524,16 +524,13 @@ fn the_wipe_shows_a_left_and_b_right_where_it_is_dragged() {
     assert_eq!(at(&image, 0.8), [0, 0, 255, 255], "B beyond the wipe");
 }
 
-#[test]
-fn the_difference_view_shows_where_phong_and_blinn_differ() {
-    use shading_explorer::app::{AbMode, BSource};
-    let Some(mut harness) = harness() else { return };
-    {
-        let app = harness.state_mut();
-        app.ab.source = BSource::SwitchedModel;
-        app.ab.mode = AbMode::Difference;
-    }
-    settle_ab(&mut harness);
+/// Renders the harness, keeps the picture as `name`, and counts the black and the coloured
+/// pixels of the view's picture (clear of the A/B row and the status line), returning also
+/// the test for that area.
+fn difference_pixels(
+    harness: &mut Harness<'_, ExplorerApp>,
+    name: &str,
+) -> (usize, usize, impl Fn(u32, u32) -> bool + use<>) {
     let rect = harness
         .state()
         .viewport
@@ -541,8 +538,8 @@ fn the_difference_view_shows_where_phong_and_blinn_differ() {
         .and_then(Viewport::rect)
         .expect("laid out");
     let image = harness.render().expect("the harness renders");
-    keep_screenshot(&image, "app-difference.png");
-    let inside = |x: u32, y: u32| {
+    keep_screenshot(&image, name);
+    let inside = move |x: u32, y: u32| {
         let p = egui::pos2(x as f32, y as f32);
         rect.contains(p) && p.y > rect.min.y + 30.0 && p.y < rect.max.y - 60.0
     };
@@ -553,6 +550,20 @@ fn the_difference_view_shows_where_phong_and_blinn_differ() {
             coloured += usize::from(p.0 != [0, 0, 0, 255]);
         }
     }
+    (black, coloured, inside)
+}
+
+#[test]
+fn the_difference_view_shows_where_phong_and_blinn_differ() {
+    use shading_explorer::app::{AbMode, BSource};
+    let Some(mut harness) = harness() else { return };
+    {
+        let app = harness.state_mut();
+        app.ab.source = BSource::SwitchedModel;
+        app.ab.mode = AbMode::Difference;
+    }
+    settle_ab(&mut harness);
+    let (black, coloured, inside) = difference_pixels(&mut harness, "app-difference.png");
     // The background and the diffuse-only parts agree (black); the highlights differ.
     assert!(black > coloured && coloured > 500, "{black} black, {coloured} coloured");
     // The same B in the wipe: the pictures themselves come back in place of the heat map.
@@ -584,25 +595,7 @@ fn the_ground_truth_as_b_differs_from_exact_shading_only_on_the_outline() {
     harness.run();
     assert_eq!(harness.state().ab.source, BSource::Truth);
     settle_ab(&mut harness);
-    let rect = harness
-        .state()
-        .viewport
-        .as_ref()
-        .and_then(Viewport::rect)
-        .expect("laid out");
-    let image = harness.render().expect("the harness renders");
-    keep_screenshot(&image, "app-difference-truth.png");
-    let inside = |x: u32, y: u32| {
-        let p = egui::pos2(x as f32, y as f32);
-        rect.contains(p) && p.y > rect.min.y + 30.0 && p.y < rect.max.y - 60.0
-    };
-    let (mut black, mut coloured) = (0, 0);
-    for (x, y, p) in image.enumerate_pixels() {
-        if inside(x, y) {
-            black += usize::from(p.0 == [0, 0, 0, 255]);
-            coloured += usize::from(p.0 != [0, 0, 0, 255]);
-        }
-    }
+    let (black, coloured, _) = difference_pixels(&mut harness, "app-difference-truth.png");
     assert!(
         black > 20 * coloured && coloured > 0,
         "{black} black, {coloured} coloured"
