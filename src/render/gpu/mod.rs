@@ -300,6 +300,8 @@ pub struct MeshRenderer {
     draws: Vec<(MeshKey, usize, Specialization, Range<u32>)>,
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
+    /// Each object's tessellation level in the last prepared frame.
+    scratch_levels: Vec<u32>,
     background: wgpu::Color,
     triangles: usize,
     frame_number: u64,
@@ -369,6 +371,7 @@ impl MeshRenderer {
             draws: Vec::new(),
             scratch_lights: Vec::new(),
             scratch_objects: Vec::new(),
+            scratch_levels: Vec::new(),
             background: wgpu::Color::BLACK,
             triangles: 0,
             frame_number: 0,
@@ -430,15 +433,15 @@ impl MeshRenderer {
         self.scratch_lights.clear();
         self.scratch_lights
             .extend(scene.lights.iter().map(|l| GpuLight::new(&scene.light(l))));
+        self.scratch_levels.clear();
+        self.scratch_levels
+            .extend((0..scene.objects.len()).map(|i| tessellation_level(scene, i, view)));
         self.scratch_objects.clear();
-        self.scratch_objects.extend((0..scene.objects.len()).map(|i| {
-            let shift = if outline_only(scene, i) {
-                join_shift(tessellation_level(scene, i, view))
-            } else {
-                0.0
-            };
-            GpuObject::new(&scene.objects[i], scene.material(i), view, shift)
-        }));
+        self.scratch_objects
+            .extend(self.scratch_levels.iter().enumerate().map(|(i, &level)| {
+                let shift = if outline_only(scene, i) { join_shift(level) } else { 0.0 };
+                GpuObject::new(&scene.objects[i], scene.material(i), view, shift)
+            }));
         let frame = GpuFrame::for_view(scene, view, scene.lights.len());
         if self.frame_contents != Some(frame) {
             queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&frame));
@@ -460,7 +463,7 @@ impl MeshRenderer {
             if !object_in_view(scene, index, view) {
                 continue;
             }
-            let level = tessellation_level(scene, index, view);
+            let level = self.scratch_levels[index];
             // Meshes are shared by every object that would build the same one: the plane's
             // does not depend on the method, and exact normals draw the gradient mesh.
             let normals = match (object.shape, object.normals) {
