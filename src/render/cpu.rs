@@ -97,6 +97,8 @@ struct ScreenTriangle {
     area: f32,
     object: u32,
     rows: (u32, u32),
+    /// One of the object's join triangles ([`DrawObject::join`]), which test the body in front.
+    on_join: bool,
 }
 
 /// One pixel a triangle covers: barycentric weights, depth and 1/w there.
@@ -249,7 +251,7 @@ fn screen_triangles(
             });
             for triangle in clip_near(corners) {
                 if let Some(s) = to_screen(&triangle, view, object.index as u32, front_faces_only) {
-                    out.push(s);
+                    out.push(ScreenTriangle { on_join, ..s });
                 }
             }
         }
@@ -314,6 +316,7 @@ fn to_screen(v: &[ClipVertex; 3], view: &View, object: u32, front_faces_only: bo
         area: area.abs(),
         object,
         rows,
+        on_join: false,
     })
 }
 
@@ -385,7 +388,9 @@ impl Band<'_> {
                     let chord = pixel.interpolate(|s| s.position);
                     let normal = pixel.interpolate(|s| s.normal);
                     let shaded = match &exact {
-                        Some(surface) => surface.point(shading.view, chord, pixel.interpolate(|s| s.surface), normal),
+                        Some(surface) => {
+                            surface.point(shading.view, chord, pixel.interpolate(|s| s.surface), normal, t.on_join)
+                        }
                         None => Some((chord, normal)),
                     };
                     let Some((position, normal)) = shaded else {

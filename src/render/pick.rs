@@ -12,7 +12,7 @@ use crate::scene::Scene;
 #[must_use]
 pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
     let (origin, direction) = view.ray(x, y);
-    let mut hits: Vec<(f32, usize, Vec3, Vec3, Vec3)> = Vec::new();
+    let mut hits: Vec<(f32, usize, Vec3, Vec3, Vec3, bool)> = Vec::new();
     for object in draw_objects(scene, view) {
         let mesh = &object.mesh;
         let front_faces_only = scene.objects[object.index].shape.front_faces_only();
@@ -20,7 +20,8 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
             let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
             // Join triangles are drawn with the depth of their vertices moved toward the eye
             // (DrawObject::join): the moved triangle has the same footprint, and its distance.
-            let positions = if object.join.contains(&(3 * k)) {
+            let on_join = object.join.contains(&(3 * k));
+            let positions = if on_join {
                 &object.join_positions
             } else {
                 &mesh.positions
@@ -42,17 +43,25 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
                     .sum::<Vec3>()
             };
             let (normal, surface) = (blend(&mesh.normals), blend(&mesh.surface));
-            hits.push((distance, object.index, origin + distance * direction, normal, surface));
+            hits.push((
+                distance,
+                object.index,
+                origin + distance * direction,
+                normal,
+                surface,
+                on_join,
+            ));
         }
     }
     // Nearest first; a fragment the renderers discard (the handle or the spout behind the
     // body, `ExactSurface::point`) gives way to the next hit, as it does on screen.
     hits.sort_by(|a, b| a.0.total_cmp(&b.0));
-    hits.into_iter().find_map(|(_, index, point, normal, surface)| {
-        let (position, normal) = match ExactSurface::of(scene, index) {
-            Some(exact) => exact.point(view, point, surface, normal)?,
-            None => (point, normal),
-        };
-        Some((index, position, normal))
-    })
+    hits.into_iter()
+        .find_map(|(_, index, point, normal, surface, on_join)| {
+            let (position, normal) = match ExactSurface::of(scene, index) {
+                Some(exact) => exact.point(view, point, surface, normal, on_join)?,
+                None => (point, normal),
+            };
+            Some((index, position, normal))
+        })
 }
