@@ -51,6 +51,8 @@ const DEGENERATE_RATIO: f32 = 1.0e-5;
 // converged (FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE in ray.rs).
 const FRAGMENT_NEWTON_STEPS: u32 = 2u;
 const FRAGMENT_NEWTON_TOLERANCE: f32 = 1.0e-3;
+// The residual at which a fragment's solve stops before its last step (FRAGMENT_NEWTON_SETTLED).
+const FRAGMENT_NEWTON_SETTLED: f32 = 3.0e-5;
 
 // One step of de Casteljau's construction, exact between equal points.
 fn lerp_exact(a: vec3<f32>, b: vec3<f32>, t: f32) -> vec3<f32> {
@@ -166,21 +168,29 @@ fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, step
     var t = 0.0;
     for (var k = 0u; k < steps; k = k + 1u) {
         let s = evaluate_partials(net, uv.x, uv.y);
-        let f = s.p - (o + t * d);
-        // The inverse of [∂p/∂u, ∂p/∂v, −d] by cross products, as glam's Mat3::inverse.
-        let c = -d;
-        let r0 = cross(s.dv, c);
-        let r1 = cross(c, s.du);
-        let r2 = cross(s.du, s.dv);
-        let det = dot(c, r2);
-        if abs(det) < 1.0e-12 {
+        let step = newton_step(s, d, s.p - (o + t * d));
+        if step.w == 0.0 {
             return vec4<f32>(uv, t, 0.0);
         }
-        let step = vec3<f32>(dot(r0, -f), dot(r1, -f), dot(r2, -f)) * (1.0 / det);
         uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
         t = t + step.z;
     }
     return vec4<f32>(uv, t, 1.0);
+}
+
+// One Newton step on p(u, v) − (o + t d) = 0 where the patch's derivatives are s and the
+// residual f: xyz the change of (u, v, t), w = 0 where the Jacobian is singular (newton_step).
+fn newton_step(s: SurfaceDerivatives, d: vec3<f32>, f: vec3<f32>) -> vec4<f32> {
+    // The inverse of [∂p/∂u, ∂p/∂v, −d] by cross products, as glam's Mat3::inverse.
+    let c = -d;
+    let r0 = cross(s.dv, c);
+    let r1 = cross(c, s.du);
+    let r2 = cross(s.du, s.dv);
+    let det = dot(c, r2);
+    if abs(det) < 1.0e-12 {
+        return vec4<f32>(0.0);
+    }
+    return vec4<f32>(vec3<f32>(dot(r0, -f), dot(r1, -f), dot(r2, -f)) * (1.0 / det), 1.0);
 }
 
 // A surface point, and whether the ray found it (a miss or a failed solve: hit = false).
@@ -190,14 +200,30 @@ struct SurfaceHit {
 }
 
 // The patch point the view ray through chord point o (direction d, object space) hits, by
-// FRAGMENT_NEWTON_STEPS Newton steps from seed, and its normal, both from the Bernstein sums;
-// hit = false where the solve fails (exact_patch_point). Nothing is evaluated for a fallback:
-// the caller shades the interpolated point there, so a fragment pays for no second surface.
+// up to FRAGMENT_NEWTON_STEPS Newton steps from seed (fewer once the residual is below
+// FRAGMENT_NEWTON_SETTLED: lavapipe leaves the loop once every fragment of a block has), and
+// its normal, both from the Bernstein sums; hit = false where the solve fails
+// (exact_patch_point). Nothing is evaluated for a fallback: the caller shades the
+// interpolated point there, so a fragment pays for no second surface.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
-    let solved = ray_patch(net, o, d, clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0)), FRAGMENT_NEWTON_STEPS);
-    let at = evaluate_partials(net, solved.x, solved.y);
-    let converged = solved.w != 0.0 && length(at.p - (o + solved.z * d)) < FRAGMENT_NEWTON_TOLERANCE;
-    return SurfaceHit(point_from(at, solved.xy, outward), converged);
+    var uv = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
+    var t = 0.0;
+    var at = evaluate_partials(net, uv.x, uv.y);
+    for (var k = 0u; k < FRAGMENT_NEWTON_STEPS; k = k + 1u) {
+        let f = at.p - (o + t * d);
+        if length(f) < FRAGMENT_NEWTON_SETTLED {
+            break;
+        }
+        let step = newton_step(at, d, f);
+        if step.w == 0.0 {
+            return SurfaceHit(point_from(at, uv, outward), false);
+        }
+        uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
+        t = t + step.z;
+        at = evaluate_partials(net, uv.x, uv.y);
+    }
+    let converged = length(at.p - (o + t * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    return SurfaceHit(point_from(at, uv, outward), converged);
 }
 
 // Newton steps a join fragment spends on the body in front of it (JOIN_NEWTON_STEPS in ray.rs).

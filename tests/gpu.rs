@@ -6,9 +6,9 @@
 
 use glam::Vec3;
 use shading_explorer::geometry::{
-    FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, JOIN_NEWTON_STEPS, JOIN_PATCHES, NormalMethod, SurfacePoint,
-    TEAPOT_OUTWARD, body_point_in_front, body_seed, exact_patch_point, exact_sphere_point, patch_point, ray_patch,
-    silhouette_cap_point, teapot_patches,
+    FRAGMENT_NEWTON_SETTLED, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, JOIN_NEWTON_STEPS, JOIN_PATCHES,
+    NormalMethod, SurfacePoint, TEAPOT_OUTWARD, body_point_in_front, body_seed, exact_patch_point, exact_sphere_point,
+    patch_point, ray_patch, silhouette_cap_point, teapot_patches,
 };
 use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render as cpu_render};
 use shading_explorer::render::gpu::compute::ExactCase;
@@ -128,6 +128,7 @@ fn gpu_layout_matches_wgsl() {
         ),
         ("FRAGMENT_NEWTON_STEPS", f64::from(FRAGMENT_NEWTON_STEPS)),
         ("FRAGMENT_NEWTON_TOLERANCE", f64::from(FRAGMENT_NEWTON_TOLERANCE)),
+        ("FRAGMENT_NEWTON_SETTLED", f64::from(FRAGMENT_NEWTON_SETTLED)),
         ("TEAPOT_OUTWARD", f64::from(TEAPOT_OUTWARD)),
     ];
     for (name, rust) in constants {
@@ -479,9 +480,18 @@ fn borderline(case: &ExactCase) -> bool {
     let seed = seed.clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
     let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
     let grazing = normal.dot(d.normalize_or_zero()).abs() < 0.2;
-    let residual = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS)
-        .map(|(uv, t)| (patch.evaluate_partials(uv.x, uv.y).p - (o + t * d)).length());
-    grazing || residual.is_some_and(|r| (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&r))
+    // The residual after each step: near the settling threshold before the last step, one side
+    // may stop where the other steps on; near the tolerance after the last, one may fall back
+    // where the other does not.
+    let near = |steps: u32, limit: f32| {
+        ray_patch(patch, o, d, seed, steps).is_some_and(|(uv, t)| {
+            let r = (patch.evaluate_partials(uv.x, uv.y).p - (o + t * d)).length();
+            (0.5 * limit..2.0 * limit).contains(&r)
+        })
+    };
+    grazing
+        || (0..FRAGMENT_NEWTON_STEPS).any(|steps| near(steps, FRAGMENT_NEWTON_SETTLED))
+        || near(FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE)
 }
 
 /// [`borderline`] for the body in front of `p`: a solve that ends within a factor of 2 of the

@@ -50,16 +50,19 @@ pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32
     let mut t = 0.0;
     for _ in 0..steps {
         let at = patch.evaluate_partials(uv.x, uv.y);
-        let f = at.p - (o + t * d);
-        let jacobian = Mat3::from_cols(at.du, at.dv, -d);
-        if jacobian.determinant().abs() < 1e-12 {
-            return None;
-        }
-        let step = jacobian.inverse() * (-f);
-        uv = (uv + Vec2::new(step.x, step.y)).clamp(Vec2::ZERO, Vec2::ONE);
+        let step = newton_step(&at, d, at.p - (o + t * d))?;
+        uv = (uv + step.truncate()).clamp(Vec2::ZERO, Vec2::ONE);
         t += step.z;
     }
     Some((uv, t))
+}
+
+/// One Newton step on p(u, v) − (o + t d) = 0 where the patch's derivatives are `at` and the
+/// residual is `f`: the change of (u, v, t), or `None` where the Jacobian [∂p/∂u, ∂p/∂v, −d]
+/// is singular.
+fn newton_step(at: &SurfaceDerivatives, d: Vec3, f: Vec3) -> Option<Vec3> {
+    let jacobian = Mat3::from_cols(at.du, at.dv, -d);
+    (jacobian.determinant().abs() >= 1e-12).then(|| jacobian.inverse() * (-f))
 }
 
 /// A surface point and its unit normal, in the shape's own space.
@@ -96,23 +99,39 @@ pub fn sphere_fragment_point(o: Vec3, d: Vec3) -> SurfacePoint {
     })
 }
 
-/// Newton steps a fragment spends on the ray/patch equation.
+/// The most Newton steps a fragment spends on the ray/patch equation.
 pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
+/// The residual (object units) at which a fragment's solve stops before its last step: one
+/// step from a seed on the auto level's chords (within half a pixel) mostly lands below it,
+/// and the normal there is the two-step solve's within 4 × 10⁻⁵ radians on average, 1.3 × 10⁻³
+/// at worst (at the lid's rim, where the surface turns sharply).
+pub const FRAGMENT_NEWTON_SETTLED: f32 = 3e-5;
 /// Largest residual (object units, the teapot spans 2) at which a fragment's Newton solve
 /// counts as converged: it only tells a solve that found the surface from one that left the
 /// patch or diverged, so it sits far above rounding and far below a pixel.
 pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 
 /// The point of the patch that the view ray through the chord point `o` (direction `d`,
-/// object space) hits, by [`FRAGMENT_NEWTON_STEPS`] Newton steps from the interpolated
-/// parameters `seed`, and the patch normal there (limit normal at collapsed edges, `outward`
+/// object space) hits, by up to [`FRAGMENT_NEWTON_STEPS`] Newton steps from the interpolated
+/// parameters `seed` (fewer once the residual is below [`FRAGMENT_NEWTON_SETTLED`]: each step
+/// costs an evaluation of the patch), and the patch normal there (limit normal at collapsed edges, `outward`
 /// = +1 or −1 for the data's orientation), both from the Bernstein sums. `None` where the solve
 /// leaves the patch, does not converge or meets a singular Jacobian: the renderers then shade
 /// the interpolated point and normal (never a NaN, never a hole).
 #[must_use]
 pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> Option<SurfacePoint> {
-    let (uv, t) = ray_patch(patch, o, d, seed.clamp(Vec2::ZERO, Vec2::ONE), FRAGMENT_NEWTON_STEPS)?;
-    let at = patch.evaluate_partials(uv.x, uv.y);
+    let (mut uv, mut t) = (seed.clamp(Vec2::ZERO, Vec2::ONE), 0.0);
+    let mut at = patch.evaluate_partials(uv.x, uv.y);
+    for _ in 0..FRAGMENT_NEWTON_STEPS {
+        let f = at.p - (o + t * d);
+        if f.length() < FRAGMENT_NEWTON_SETTLED {
+            break;
+        }
+        let step = newton_step(&at, d, f)?;
+        uv = (uv + step.truncate()).clamp(Vec2::ZERO, Vec2::ONE);
+        t += step.z;
+        at = patch.evaluate_partials(uv.x, uv.y);
+    }
     ((at.p - (o + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE).then(|| point_from(&at, uv, outward))
 }
 

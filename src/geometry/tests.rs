@@ -275,6 +275,52 @@ fn exact_sphere_point_is_where_the_ray_enters() {
 }
 
 #[test]
+fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
+    // Seeds on the level-9 mesh (the plate's auto level): most solves stop after one step, below
+    // FRAGMENT_NEWTON_SETTLED; their points are the two-step solve's within twice that and
+    // their normals within 2e-3 radians (measured 1.3e-3 at the lid's rim, where the surface
+    // turns sharply; 3.6e-5 on average; with 1e-4 for the threshold, 7.4e-3 and 1.7e-4).
+    let patches = teapot_patches();
+    let mesh = teapot(9);
+    let (mut settled, mut tried, mut worst_angle, mut total_angle) = (0, 0, 0.0f32, 0.0f32);
+    for t in mesh.indices.chunks_exact(3).step_by(5) {
+        let corners = [0, 1, 2].map(|j| t[j] as usize);
+        let chord = corners.iter().map(|&i| mesh.positions[i]).sum::<Vec3>() / 3.0;
+        let seed = corners.iter().map(|&i| mesh.surface[i]).sum::<Vec3>() / 3.0;
+        let patch = &patches[seed.z.round() as usize];
+        let seed = glam::Vec2::new(seed.x, seed.y);
+        let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
+        let d = -(normal + 0.4 * normal.any_orthonormal_vector());
+        let (Some(early), Some((uv, _))) = (
+            exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD),
+            ray_patch(patch, chord, d, seed, FRAGMENT_NEWTON_STEPS),
+        ) else {
+            continue;
+        };
+        tried += 1;
+        let one = ray_patch(patch, chord, d, seed, 1).expect("the full solve took this step");
+        let at = patch.evaluate_partials(one.0.x, one.0.y);
+        settled += usize::from((at.p - (chord + one.1 * d)).length() < FRAGMENT_NEWTON_SETTLED);
+        let full = patch_point(patch, uv, TEAPOT_OUTWARD);
+        assert!(
+            (early.position - full.position).length() < 2.0 * FRAGMENT_NEWTON_SETTLED,
+            "{early:?} against {full:?}"
+        );
+        worst_angle = worst_angle.max(early.normal.angle_between(full.normal));
+        total_angle += early.normal.angle_between(full.normal);
+    }
+    let mean_angle = total_angle / tried as f32;
+    assert!(
+        worst_angle < 2e-3 && mean_angle < 1e-4,
+        "normals apart by {worst_angle} rad at most, {mean_angle} on average"
+    );
+    assert!(
+        settled * 2 > tried,
+        "{settled} of {tried} solves settled after one step"
+    );
+}
+
+#[test]
 fn exact_patch_point_finds_the_hit_from_a_chord_seed() {
     let patches = teapot_patches();
     let mesh = teapot(6);
