@@ -200,8 +200,9 @@ struct SurfaceHit {
 }
 
 // The patch point the view ray through chord point o (direction d, object space) hits, by
-// up to FRAGMENT_NEWTON_STEPS Newton steps from seed (fewer once the residual is below
-// FRAGMENT_NEWTON_SETTLED: lavapipe leaves the loop once every fragment of a block has), and
+// up to FRAGMENT_NEWTON_STEPS Newton steps from seed (after the first, none more once the
+// residual is below FRAGMENT_NEWTON_SETTLED: lavapipe leaves the loop once every fragment of a
+// block has), and
 // its normal, both from the Bernstein sums; hit = false where the solve fails
 // (exact_patch_point). Nothing is evaluated for a fallback: the caller shades the
 // interpolated point there, so a fragment pays for no second surface.
@@ -211,7 +212,7 @@ fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32
     var at = evaluate_partials(net, uv.x, uv.y);
     for (var k = 0u; k < FRAGMENT_NEWTON_STEPS; k = k + 1u) {
         let f = at.p - (o + t * d);
-        if length(f) < FRAGMENT_NEWTON_SETTLED {
+        if k > 0u && length(f) < FRAGMENT_NEWTON_SETTLED {
             break;
         }
         let step = newton_step(at, d, f);

@@ -490,7 +490,7 @@ fn borderline(case: &ExactCase) -> bool {
         })
     };
     grazing
-        || (0..FRAGMENT_NEWTON_STEPS).any(|steps| near(steps, FRAGMENT_NEWTON_SETTLED))
+        || (1..FRAGMENT_NEWTON_STEPS).any(|steps| near(steps, FRAGMENT_NEWTON_SETTLED))
         || near(FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE)
 }
 

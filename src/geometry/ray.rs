@@ -101,8 +101,10 @@ pub fn sphere_fragment_point(o: Vec3, d: Vec3) -> SurfacePoint {
 
 /// The most Newton steps a fragment spends on the ray/patch equation.
 pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
-/// The residual (object units) at which a fragment's solve stops before its last step: one
-/// step from a seed on the auto level's chords (within half a pixel) mostly lands below it,
+/// The residual (object units) at which a fragment's solve stops before its last step (the
+/// first is always taken: a seed that close lies beside the ray, not on it, and where the
+/// surface turns sharply its normal is not the hit's): one step from a seed on the auto
+/// level's chords (within half a pixel) mostly lands below it,
 /// and the normal there is the two-step solve's within 4 × 10⁻⁵ radians on average, 1.3 × 10⁻³
 /// at worst (at the lid's rim, where the surface turns sharply).
 pub const FRAGMENT_NEWTON_SETTLED: f32 = 3e-5;
@@ -113,8 +115,8 @@ pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 
 /// The point of the patch that the view ray through the chord point `o` (direction `d`,
 /// object space) hits, by up to [`FRAGMENT_NEWTON_STEPS`] Newton steps from the interpolated
-/// parameters `seed` (fewer once the residual is below [`FRAGMENT_NEWTON_SETTLED`]: each step
-/// costs an evaluation of the patch), and the patch normal there (limit normal at collapsed edges, `outward`
+/// parameters `seed` (after the first, none more once the residual is below
+/// [`FRAGMENT_NEWTON_SETTLED`]: each step costs an evaluation of the patch), and the patch normal there (limit normal at collapsed edges, `outward`
 /// = +1 or −1 for the data's orientation), both from the Bernstein sums. `None` where the solve
 /// leaves the patch, does not converge or meets a singular Jacobian: the renderers then shade
 /// the interpolated point and normal (never a NaN, never a hole).
@@ -122,9 +124,9 @@ pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> Option<SurfacePoint> {
     let (mut uv, mut t) = (seed.clamp(Vec2::ZERO, Vec2::ONE), 0.0);
     let mut at = patch.evaluate_partials(uv.x, uv.y);
-    for _ in 0..FRAGMENT_NEWTON_STEPS {
+    for step in 0..FRAGMENT_NEWTON_STEPS {
         let f = at.p - (o + t * d);
-        if f.length() < FRAGMENT_NEWTON_SETTLED {
+        if step > 0 && f.length() < FRAGMENT_NEWTON_SETTLED {
             break;
         }
         let step = newton_step(&at, d, f)?;
