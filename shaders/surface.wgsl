@@ -199,12 +199,11 @@ struct SurfaceHit {
     hit: bool,
 }
 
-// The patch point the view ray through chord point o (direction d, object space) hits, by
-// up to FRAGMENT_NEWTON_STEPS Newton steps from seed (after the first, none more once the
-// residual is below FRAGMENT_NEWTON_SETTLED: lavapipe leaves the loop once every fragment of a
-// block has), and
-// its normal, both from the Bernstein sums; hit = false where the solve fails
-// (exact_patch_point). Nothing is evaluated for a fallback: the caller shades the
+// The patch point the view ray through chord point o (direction d, object space) hits, by up
+// to FRAGMENT_NEWTON_STEPS Newton steps from seed (after the first, none more once the
+// residual is below FRAGMENT_NEWTON_SETTLED: lavapipe leaves the loop once every fragment of
+// a block has), and its normal, both from the Bernstein sums; hit = false where the solve
+// fails (exact_patch_point). Nothing is evaluated for a fallback: the caller shades the
 // interpolated point there, so a fragment pays for no second surface.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
     var uv = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));

@@ -101,12 +101,11 @@ pub fn sphere_fragment_point(o: Vec3, d: Vec3) -> SurfacePoint {
 
 /// The most Newton steps a fragment spends on the ray/patch equation.
 pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
-/// The residual (object units) at which a fragment's solve stops before its last step (the
+/// The residual (object units) at which a fragment's solve stops before its last step. The
 /// first is always taken: a seed that close lies beside the ray, not on it, and where the
-/// surface turns sharply its normal is not the hit's): one step from a seed on the auto
-/// level's chords (within half a pixel) mostly lands below it,
-/// and the normal there is the two-step solve's within 4 × 10⁻⁵ radians on average, 1.3 × 10⁻³
-/// at worst (at the lid's rim, where the surface turns sharply).
+/// surface turns sharply its normal is not the hit's. One step from a seed on the auto level's
+/// chords (within half a pixel) mostly lands below it, with the normal the two-step solve's
+/// within 4 × 10⁻⁵ radians on average and 1.3 × 10⁻³ at worst (at the lid's rim).
 pub const FRAGMENT_NEWTON_SETTLED: f32 = 3e-5;
 /// Largest residual (object units, the teapot spans 2) at which a fragment's Newton solve
 /// counts as converged: it only tells a solve that found the surface from one that left the
