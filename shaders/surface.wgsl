@@ -160,22 +160,37 @@ fn point_from(d: SurfaceDerivatives, uv: vec2<f32>, outward: f32) -> SurfacePoin
     return SurfacePoint(d.p, select(vec3<f32>(0.0, 1.0, 0.0), outward * n.xyz, n.w != 0.0));
 }
 
-// `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters clamped to
-// the patch (ray_patch): xy the parameters and z = t of the last iterate, w = 0 when the
-// Jacobian was singular.
-fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32) -> vec4<f32> {
+// The last iterate of ray_patch: the derivatives there, its (u, v) and t; found = false where
+// the Jacobian was singular (PatchIterate in ray.rs).
+struct PatchIterate {
+    at: SurfaceDerivatives,
+    uv: vec2<f32>,
+    t: f32,
+    found: bool,
+}
+
+// Up to `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters
+// clamped to the patch, leaving after the first once the residual is below `settled` (0: every
+// step is taken); the last iterate evaluated once (ray_patch). Lavapipe leaves the loop once
+// every fragment of a block has settled.
+fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32, settled: f32) -> PatchIterate {
     var uv = clamp(start, vec2<f32>(0.0), vec2<f32>(1.0));
     var t = 0.0;
+    var at = evaluate_partials(net, uv.x, uv.y);
     for (var k = 0u; k < steps; k = k + 1u) {
-        let s = evaluate_partials(net, uv.x, uv.y);
-        let step = newton_step(s, d, s.p - (o + t * d));
+        let f = at.p - (o + t * d);
+        if k > 0u && length(f) < settled {
+            break;
+        }
+        let step = newton_step(at, d, f);
         if step.w == 0.0 {
-            return vec4<f32>(uv, t, 0.0);
+            return PatchIterate(at, uv, t, false);
         }
         uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
         t = t + step.z;
+        at = evaluate_partials(net, uv.x, uv.y);
     }
-    return vec4<f32>(uv, t, 1.0);
+    return PatchIterate(at, uv, t, true);
 }
 
 // One Newton step on p(u, v) − (o + t d) = 0 where the patch's derivatives are s and the
@@ -201,29 +216,13 @@ struct SurfaceHit {
 
 // The patch point the view ray through chord point o (direction d, object space) hits, by up
 // to FRAGMENT_NEWTON_STEPS Newton steps from seed (after the first, none more once the
-// residual is below FRAGMENT_NEWTON_SETTLED: lavapipe leaves the loop once every fragment of
-// a block has), and its normal, both from the Bernstein sums; hit = false where the solve
-// fails (exact_patch_point). Nothing is evaluated for a fallback: the caller shades the
-// interpolated point there, so a fragment pays for no second surface.
+// residual is below FRAGMENT_NEWTON_SETTLED), and its normal, both from the Bernstein sums;
+// hit = false where the solve fails (exact_patch_point). Nothing is evaluated for a fallback:
+// the caller shades the interpolated point there, so a fragment pays for no second surface.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
-    var uv = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
-    var t = 0.0;
-    var at = evaluate_partials(net, uv.x, uv.y);
-    for (var k = 0u; k < FRAGMENT_NEWTON_STEPS; k = k + 1u) {
-        let f = at.p - (o + t * d);
-        if k > 0u && length(f) < FRAGMENT_NEWTON_SETTLED {
-            break;
-        }
-        let step = newton_step(at, d, f);
-        if step.w == 0.0 {
-            return SurfaceHit(point_from(at, uv, outward), false);
-        }
-        uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
-        t = t + step.z;
-        at = evaluate_partials(net, uv.x, uv.y);
-    }
-    let converged = length(at.p - (o + t * d)) < FRAGMENT_NEWTON_TOLERANCE;
-    return SurfaceHit(point_from(at, uv, outward), converged);
+    let last = ray_patch(net, o, d, seed, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_SETTLED);
+    let converged = last.found && length(last.at.p - (o + last.t * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    return SurfaceHit(point_from(last.at, last.uv, outward), converged);
 }
 
 // Newton steps a join fragment spends on the body in front of it (JOIN_NEWTON_STEPS in ray.rs).
@@ -267,10 +266,9 @@ fn body_seed(p: vec3<f32>) -> BodySeed {
 fn body_point_in_front(p: vec3<f32>, d: vec3<f32>) -> vec4<f32> {
     let seed = body_seed(p);
     let net = load_net(seed.index);
-    let solved = ray_patch(net, p, d, seed.uv, JOIN_NEWTON_STEPS);
-    let hit = evaluate_partials(net, solved.x, solved.y).p;
-    let in_front = solved.w != 0.0 && solved.z < 0.0 && length(hit - (p + solved.z * d)) < FRAGMENT_NEWTON_TOLERANCE;
-    return vec4<f32>(hit, select(0.0, 1.0, in_front));
+    let last = ray_patch(net, p, d, seed.uv, JOIN_NEWTON_STEPS, 0.0);
+    let in_front = last.found && last.t < 0.0 && length(last.at.p - (p + last.t * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    return vec4<f32>(last.at.p, select(0.0, 1.0, in_front));
 }
 
 // Both roots t0 ≤ t1 of |o + t d| = 1 in xy, z = 0 when they are not real (ray_unit_sphere).

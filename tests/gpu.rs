@@ -484,10 +484,8 @@ fn borderline(case: &ExactCase) -> bool {
     // may stop where the other steps on; near the tolerance after the last, one may fall back
     // where the other does not.
     let near = |steps: u32, limit: f32| {
-        ray_patch(patch, o, d, seed, steps).is_some_and(|(uv, t)| {
-            let r = (patch.evaluate_partials(uv.x, uv.y).p - (o + t * d)).length();
-            (0.5 * limit..2.0 * limit).contains(&r)
-        })
+        ray_patch(patch, o, d, seed, steps, 0.0)
+            .is_some_and(|last| (0.5 * limit..2.0 * limit).contains(&last.residual(o, d)))
     };
     grazing
         || (1..FRAGMENT_NEWTON_STEPS).any(|steps| near(steps, FRAGMENT_NEWTON_SETTLED))
@@ -501,12 +499,11 @@ fn borderline_body(p: Vec3, d: Vec3) -> bool {
     let (index, seed) = body_seed(p);
     let near_edge = seed.min_element() < 1e-3 || seed.max_element() > 1.0 - 1e-3;
     let body = &teapot_patches()[index];
-    let solved = ray_patch(body, p, d, seed, JOIN_NEWTON_STEPS);
+    let solved = ray_patch(body, p, d, seed, JOIN_NEWTON_STEPS, 0.0);
     near_edge
-        || solved.is_some_and(|(uv, t)| {
-            let residual = (body.evaluate_partials(uv.x, uv.y).p - (p + t * d)).length();
-            (t * d).length() < 1e-4
-                || (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&residual)
+        || solved.is_some_and(|last| {
+            (last.t * d).length() < 1e-4
+                || (0.5 * FRAGMENT_NEWTON_TOLERANCE..2.0 * FRAGMENT_NEWTON_TOLERANCE).contains(&last.residual(p, d))
         })
 }
 

@@ -104,7 +104,7 @@ pub fn ground_truth(scene: &Scene, width: u32, height: u32) -> FrameBuffer {
 fn intersect_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2) -> Option<(Vec2, f32)> {
     let t0 = (patch.evaluate(start.x, start.y).p - o).dot(d) / d.length_squared();
     let near = o + t0 * d;
-    ray_patch(patch, near, d, start, 12)
-        .filter(|&(uv, t)| (patch.evaluate(uv.x, uv.y).p - (near + t * d)).length() < 1e-5)
-        .map(|(uv, t)| (uv, t0 + t))
+    ray_patch(patch, near, d, start, 12, 0.0)
+        .filter(|last| last.residual(near, d) < 1e-5)
+        .map(|last| (last.uv, t0 + last.t))
 }

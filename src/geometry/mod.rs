@@ -15,9 +15,9 @@ mod transform;
 pub use bezier::{BicubicPatch, DEGENERATE_RATIO, SurfaceDerivatives, parametric_normal, partials_degenerate};
 pub use plane::{plane, plane_normal};
 pub use ray::{
-    FRAGMENT_NEWTON_SETTLED, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, JOIN_NEWTON_STEPS, SurfacePoint,
-    body_point_in_front, exact_patch_point, exact_sphere_point, patch_point, ray_patch, ray_triangle, ray_unit_sphere,
-    sphere_fragment_point,
+    FRAGMENT_NEWTON_SETTLED, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, JOIN_NEWTON_STEPS, PatchIterate,
+    SurfacePoint, body_point_in_front, exact_patch_point, exact_sphere_point, patch_point, ray_patch, ray_triangle,
+    ray_unit_sphere, sphere_fragment_point,
 };
 pub use sphere::{cap_sees_sphere, silhouette_cap, silhouette_cap_point, sphere, sphere_derivatives};
 pub use teapot::{

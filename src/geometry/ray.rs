@@ -39,22 +39,59 @@ pub fn ray_unit_sphere(o: Vec3, d: Vec3) -> Option<(f32, f32)> {
     Some(((-half_b - root) / a, (-half_b + root) / a))
 }
 
-/// Newton's method on p(u, v) − (o + t d) = 0 from (`start`, t = 0): `steps` steps, the
-/// parameters clamped to the patch. Returns (u, v) and t of the last iterate, or `None` when
-/// the Jacobian [∂p/∂u, ∂p/∂v, −d] is singular. Always the same number of steps, so only the
-/// caller's residual judges the result (no threshold decides how far rounding may carry it),
-/// and the caller evaluates the last iterate once, for the residual and the point together.
-#[must_use]
-pub fn ray_patch(patch: &BicubicPatch, o: Vec3, d: Vec3, start: Vec2, steps: u32) -> Option<(Vec2, f32)> {
-    let mut uv = start.clamp(Vec2::ZERO, Vec2::ONE);
-    let mut t = 0.0;
-    for _ in 0..steps {
-        let at = patch.evaluate_partials(uv.x, uv.y);
-        let step = newton_step(&at, d, at.p - (o + t * d))?;
-        uv = (uv + step.truncate()).clamp(Vec2::ZERO, Vec2::ONE);
-        t += step.z;
+/// The last iterate of [`ray_patch`]: the patch's derivatives there, its (u, v) and t.
+#[derive(Clone, Copy, Debug)]
+pub struct PatchIterate {
+    /// The point and partials at `uv`.
+    pub at: SurfaceDerivatives,
+    /// The parameters.
+    pub uv: Vec2,
+    /// Where the ray o + t d stands.
+    pub t: f32,
+}
+
+impl PatchIterate {
+    /// |p(u, v) − (o + t d)|: how far the iterate lies from the ray.
+    #[must_use]
+    pub fn residual(&self, o: Vec3, d: Vec3) -> f32 {
+        (self.at.p - (o + self.t * d)).length()
     }
-    Some((uv, t))
+}
+
+/// Newton's method on p(u, v) − (o + t d) = 0 from (`start`, t = 0): up to `steps` steps, the
+/// parameters clamped to the patch, leaving after the first once the residual is below
+/// `settled` (0: every step is taken). Returns the last iterate, evaluated once for the
+/// caller's residual and point together, or `None` when the Jacobian [∂p/∂u, ∂p/∂v, −d] is
+/// singular. Only the caller's residual judges the result.
+#[must_use]
+pub fn ray_patch(
+    patch: &BicubicPatch,
+    o: Vec3,
+    d: Vec3,
+    start: Vec2,
+    steps: u32,
+    settled: f32,
+) -> Option<PatchIterate> {
+    let uv = start.clamp(Vec2::ZERO, Vec2::ONE);
+    let mut iterate = PatchIterate {
+        at: patch.evaluate_partials(uv.x, uv.y),
+        uv,
+        t: 0.0,
+    };
+    for step in 0..steps {
+        let f = iterate.at.p - (o + iterate.t * d);
+        if step > 0 && f.length() < settled {
+            break;
+        }
+        let change = newton_step(&iterate.at, d, f)?;
+        let uv = (iterate.uv + change.truncate()).clamp(Vec2::ZERO, Vec2::ONE);
+        iterate = PatchIterate {
+            at: patch.evaluate_partials(uv.x, uv.y),
+            uv,
+            t: iterate.t + change.z,
+        };
+    }
+    Some(iterate)
 }
 
 /// One Newton step on p(u, v) − (o + t d) = 0 where the patch's derivatives are `at` and the
@@ -121,19 +158,8 @@ pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 /// the interpolated point and normal (never a NaN, never a hole).
 #[must_use]
 pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> Option<SurfacePoint> {
-    let (mut uv, mut t) = (seed.clamp(Vec2::ZERO, Vec2::ONE), 0.0);
-    let mut at = patch.evaluate_partials(uv.x, uv.y);
-    for step in 0..FRAGMENT_NEWTON_STEPS {
-        let f = at.p - (o + t * d);
-        if step > 0 && f.length() < FRAGMENT_NEWTON_SETTLED {
-            break;
-        }
-        let step = newton_step(&at, d, f)?;
-        uv = (uv + step.truncate()).clamp(Vec2::ZERO, Vec2::ONE);
-        t += step.z;
-        at = patch.evaluate_partials(uv.x, uv.y);
-    }
-    ((at.p - (o + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE).then(|| point_from(&at, uv, outward))
+    let last = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_SETTLED)?;
+    (last.residual(o, d) < FRAGMENT_NEWTON_TOLERANCE).then(|| point_from(&last.at, last.uv, outward))
 }
 
 /// Newton steps a join fragment spends on the body in front of it (from a seed read off its
@@ -150,9 +176,8 @@ pub const JOIN_NEWTON_STEPS: u32 = 4;
 pub fn body_point_in_front(p: Vec3, d: Vec3) -> Option<Vec3> {
     let (index, seed) = body_seed(p);
     let body = &teapot_patches()[index];
-    let (uv, t) = ray_patch(body, p, d, seed, JOIN_NEWTON_STEPS)?;
-    let hit = body.evaluate_partials(uv.x, uv.y).p;
-    (t < 0.0 && (hit - (p + t * d)).length() < FRAGMENT_NEWTON_TOLERANCE).then_some(hit)
+    let last = ray_patch(body, p, d, seed, JOIN_NEWTON_STEPS, 0.0)?;
+    (last.t < 0.0 && last.residual(p, d) < FRAGMENT_NEWTON_TOLERANCE).then_some(last.at.p)
 }
 
 /// The patch's point and unit normal at `uv` (limit normal at collapsed edges).

@@ -291,17 +291,16 @@ fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
         let seed = glam::Vec2::new(seed.x, seed.y);
         let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
         let d = -(normal + 0.4 * normal.any_orthonormal_vector());
-        let (Some(early), Some((uv, _))) = (
+        let (Some(early), Some(two)) = (
             exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD),
-            ray_patch(patch, chord, d, seed, FRAGMENT_NEWTON_STEPS),
+            ray_patch(patch, chord, d, seed, FRAGMENT_NEWTON_STEPS, 0.0),
         ) else {
             continue;
         };
         tried += 1;
-        let one = ray_patch(patch, chord, d, seed, 1).expect("the full solve took this step");
-        let at = patch.evaluate_partials(one.0.x, one.0.y);
-        settled += usize::from((at.p - (chord + one.1 * d)).length() < FRAGMENT_NEWTON_SETTLED);
-        let full = patch_point(patch, uv, TEAPOT_OUTWARD);
+        let one = ray_patch(patch, chord, d, seed, 1, 0.0).expect("the full solve took this step");
+        settled += usize::from(one.residual(chord, d) < FRAGMENT_NEWTON_SETTLED);
+        let full = patch_point(patch, two.uv, TEAPOT_OUTWARD);
         assert!(
             (early.position - full.position).length() < 2.0 * FRAGMENT_NEWTON_SETTLED,
             "{early:?} against {full:?}"
