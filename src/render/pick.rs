@@ -6,13 +6,25 @@ use super::{ExactSurface, View, draw_objects};
 use crate::geometry::ray_triangle;
 use crate::scene::Scene;
 
+/// A triangle the pick ray meets: what a fragment there would interpolate.
+struct Hit {
+    distance: f32,
+    object: usize,
+    chord: Vec3,
+    normal: Vec3,
+    /// (u, v, patch) on the teapot.
+    surface: Vec3,
+    /// One of the object's join triangles ([`super::DrawObject::join`]).
+    on_join: bool,
+}
+
 /// The nearest surface under pixel (x, y) of `view`, as the renderers draw it (back faces culled
 /// where they cull them): the object index, and the world point and normal per-fragment shading uses there (the meshes at their current level; for
 /// `normals = "exact"` the point on the surface itself, as the renderers find it).
 #[must_use]
 pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, Vec3)> {
     let (origin, direction) = view.ray(x, y);
-    let mut hits: Vec<(f32, usize, Vec3, Vec3, Vec3, bool)> = Vec::new();
+    let mut hits: Vec<Hit> = Vec::new();
     for object in draw_objects(scene, view) {
         let mesh = &object.mesh;
         let front_faces_only = scene.objects[object.index].shape.front_faces_only();
@@ -42,26 +54,24 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
                     .map(|(&i, w)| w * values.get(i).copied().unwrap_or(Vec3::ZERO))
                     .sum::<Vec3>()
             };
-            let (normal, surface) = (blend(&mesh.normals), blend(&mesh.surface));
-            hits.push((
+            hits.push(Hit {
                 distance,
-                object.index,
-                origin + distance * direction,
-                normal,
-                surface,
+                object: object.index,
+                chord: origin + distance * direction,
+                normal: blend(&mesh.normals),
+                surface: blend(&mesh.surface),
                 on_join,
-            ));
+            });
         }
     }
     // Nearest first; a fragment the renderers discard (the handle or the spout behind the
     // body, `ExactSurface::point`) gives way to the next hit, as it does on screen.
-    hits.sort_by(|a, b| a.0.total_cmp(&b.0));
-    hits.into_iter()
-        .find_map(|(_, index, point, normal, surface, on_join)| {
-            let (position, normal) = match ExactSurface::of(scene, index) {
-                Some(exact) => exact.point(view, point, surface, normal, on_join)?,
-                None => (point, normal),
-            };
-            Some((index, position, normal))
-        })
+    hits.sort_by(|a, b| a.distance.total_cmp(&b.distance));
+    hits.into_iter().find_map(|hit| {
+        let (position, normal) = match ExactSurface::of(scene, hit.object) {
+            Some(exact) => exact.point(view, hit.chord, hit.surface, hit.normal, hit.on_join)?,
+            None => (hit.chord, hit.normal),
+        };
+        Some((hit.object, position, normal))
+    })
 }
