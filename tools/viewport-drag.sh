@@ -1,11 +1,12 @@
 #!/bin/bash
 # viewport-drag.sh BIN SCENE [LOG]: how fast the app's viewport follows a dragged slider.
 # Starts BIN (the release binary) on SCENE in a 1280x800 window on a private Xvfb screen,
-# drags the exposure slider back and forth within its range with xdotool (400 moves, a sleep
-# of 5 ms between them plus xdotool's own start: about 58 a second, like a mouse), and
-# counts the pictures the app logs (--frame-log) from 1 s after the press to 0.5 s before
-# the release. Prints updates a second (new pictures shown), UI frames a second and the
-# drafts' median milliseconds and sizes. Needs Xvfb and xdotool (Debian: xvfb xdotool).
+# drags the exposure slider back and forth within its range with one xdotool process (400
+# moves 17 ms apart: about 54 a second, like a mouse; a process per move took a tenth of
+# the machine), and counts the pictures the app logs (--frame-log) from 1 s after the press
+# to 0.5 s before the release. Prints the moves a second, the updates a second (new
+# pictures shown), the UI frames a second and the drafts' median milliseconds and sizes.
+# Needs Xvfb and xdotool (Debian: xvfb xdotool).
 set -eu
 bin=${1:?usage: viewport-drag.sh BIN SCENE [LOG]}
 scene=${2:?usage: viewport-drag.sh BIN SCENE [LOG]}
@@ -24,13 +25,14 @@ launch=$(date +%s.%N)
 app=$!
 sleep 14 # the window, the pipelines and the first full frame
 # The exposure slider's handle in the panel of a 1280x800 window (the panel's layout).
-xdotool mousemove 120 329 mousedown 1
-start=$(date +%s.%N)
+moves=()
 for i in $(seq 1 400); do
   k=$((i % 80)); [ $k -ge 40 ] && k=$((80 - k))
-  xdotool mousemove $((100 + k)) 329
-  sleep 0.005
+  moves+=(mousemove $((100 + k)) 329 sleep 0.017)
 done
+xdotool mousemove 120 329 mousedown 1
+start=$(date +%s.%N)
+xdotool "${moves[@]}"
 xdotool mouseup 1
 end=$(date +%s.%N)
 sleep 2
@@ -41,4 +43,4 @@ updates=$(echo "$window" | awk '$2 != "Ui"' | grep -c . || true)
 frames=$(echo "$window" | awk '$2 == "Ui"' | grep -c . || true)
 median=$(echo "$window" | awk '$2 != "Ui" { print $4 }' | sort -n | awk '{ v[NR] = $1 } END { print (NR ? v[int((NR + 1) / 2)] : "-") }')
 sizes=$(echo "$window" | awk '$2 != "Ui" { print $3 }' | sort -u | tr '\n' ' ')
-echo "updates/s $(echo "scale=1; $updates / ($b - $a)" | bc)  ui frames/s $(echo "scale=1; $frames / ($b - $a)" | bc)  draft ms median $median  sizes $sizes"
+echo "moves/s $(echo "scale=1; 400 / ($end - $start)" | bc)  updates/s $(echo "scale=1; $updates / ($b - $a)" | bc)  ui frames/s $(echo "scale=1; $frames / ($b - $a)" | bc)  draft ms median $median  sizes $sizes"
