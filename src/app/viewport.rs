@@ -19,11 +19,12 @@ use crate::scene::{Camera, Projection, Scene};
 
 /// How long the scene must stay unchanged before the full-quality frame is drawn.
 pub const SETTLE: Duration = Duration::from_millis(250);
-/// Milliseconds a draft frame may take (drawn and read back): about 30 updates a second. Not
-/// raised to the window's own frame interval where that is longer: on a CPU rasterizer the
-/// draft shares the cores with the window, and larger drafts slowed it further (measured on
-/// the plate under Xvfb: 13.2 updates a second at this budget, 9.3 following the interval).
-const DRAFT_BUDGET_MS: f64 = 25.0;
+/// Milliseconds a draft frame may take (drawn and read back). On a CPU rasterizer the draft
+/// shares the cores with the window, whose own frame sets the rate: at 10 ms a dragged slider
+/// on `scenes/sphere.toml` updates as often as on an empty viewport (29 a second under Xvfb,
+/// drafts at a quarter to 7/8 of the resolution), at 25 ms (sharper drafts) 26, and on
+/// `scenes/teapot.toml` 30 against 25. On a GPU a full-resolution draft fits either budget.
+const DRAFT_BUDGET_MS: f64 = 10.0;
 /// The smallest fraction of the viewport's resolution a draft is drawn at.
 const MIN_DRAFT_SCALE: f32 = 0.25;
 /// Draft scales are multiples of this, so the targets are not remade for every small change.
