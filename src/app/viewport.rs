@@ -29,6 +29,9 @@ const DRAFT_BUDGET_MS: f64 = 10.0;
 const MIN_DRAFT_SCALE: f32 = 0.25;
 /// Draft scales are multiples of this, so the targets are not remade for every small change.
 const DRAFT_SCALE_STEP: f32 = 0.125;
+/// Weight of the newest draft in the running cost per pixel the draft scale follows: one draft
+/// slowed by the window's frame (they share the cores) does not shrink the next one.
+const DRAFT_COST_WEIGHT: f64 = 0.25;
 
 /// The picture on show.
 struct Shown {
@@ -81,6 +84,8 @@ pub struct Viewport {
     last_seen: Option<(Arc<Scene>, [u32; 2])>,
     /// Fraction of the viewport's resolution drafts are drawn at, adapted to [`DRAFT_BUDGET_MS`].
     draft_scale: f32,
+    /// Running milliseconds per pixel of the drafts (see [`DRAFT_COST_WEIGHT`]).
+    draft_cost: Option<f64>,
     /// When recent pictures were put on show (for the updates-per-second label).
     updates: VecDeque<Instant>,
     /// Draw the full-quality frame with 4x MSAA.
@@ -138,6 +143,7 @@ impl Viewport {
             changed_at: Instant::now(),
             last_seen: None,
             draft_scale: 1.0,
+            draft_cost: None,
             updates: VecDeque::new(),
             msaa: true,
             frame_ms: 0.0,
@@ -458,8 +464,11 @@ impl Viewport {
     fn receive(&mut self, drawn: Drawn, now: Instant) {
         let quality = drawn.request.quality;
         if quality == Quality::Draft {
-            let scale = self.draft_scale * (DRAFT_BUDGET_MS / drawn.ms.max(1e-3)).sqrt() as f32;
-            self.draft_scale = ((scale / DRAFT_SCALE_STEP).floor() * DRAFT_SCALE_STEP).clamp(MIN_DRAFT_SCALE, 1.0);
+            let [w, h] = drawn.request.size;
+            let cost = drawn.ms / (f64::from(w) * f64::from(h)).max(1.0);
+            let running = running_cost(self.draft_cost, cost);
+            self.draft_cost = Some(running);
+            self.draft_scale = draft_scale(running, drawn.request.viewport);
         }
         let replaces = self.shown.as_ref().is_none_or(|s| {
             let on_show = Picture {
@@ -516,6 +525,20 @@ impl Viewport {
     }
 }
 
+/// The drafts' running cost per pixel after one more that cost `cost` (the first sets it).
+fn running_cost(previous: Option<f64>, cost: f64) -> f64 {
+    previous.map_or(cost, |c| c + DRAFT_COST_WEIGHT * (cost - c))
+}
+
+/// The fraction of a viewport of `viewport` pixels a draft is drawn at so that, at `ms_per_pixel`,
+/// it takes at most [`DRAFT_BUDGET_MS`]: a multiple of [`DRAFT_SCALE_STEP`] between
+/// [`MIN_DRAFT_SCALE`] and 1.
+fn draft_scale(ms_per_pixel: f64, viewport: [u32; 2]) -> f32 {
+    let full_ms = ms_per_pixel * f64::from(viewport[0]) * f64::from(viewport[1]);
+    let scale = (DRAFT_BUDGET_MS / full_ms.max(1e-9)).sqrt() as f32;
+    ((scale / DRAFT_SCALE_STEP).floor() * DRAFT_SCALE_STEP).clamp(MIN_DRAFT_SCALE, 1.0)
+}
+
 /// Turns the eye around the target: `yaw` about the up axis, `pitch` toward or away from it
 /// (stopping short of the poles so up never becomes parallel to the view).
 pub fn orbit(camera: &mut Camera, yaw: f32, pitch: f32) {
@@ -555,6 +578,51 @@ mod tests {
             quality,
             sequence,
         }
+    }
+
+    #[test]
+    fn the_draft_scale_fits_the_budget_at_the_running_cost() {
+        let viewport = [800, 600];
+        let at_budget = DRAFT_BUDGET_MS / (800.0 * 600.0);
+        assert_eq!(draft_scale(0.0, viewport), 1.0, "free drafts");
+        assert_eq!(
+            draft_scale(0.9 * at_budget, viewport),
+            1.0,
+            "a full draft within the budget"
+        );
+        // 3.5 times the budget: √(1/3.5) = 0.53 of each side, down to a multiple of 1/8.
+        assert_eq!(draft_scale(3.5 * at_budget, viewport), 0.5);
+        assert_eq!(draft_scale(2.0 * at_budget, viewport), 0.625, "√(1/2) = 0.71");
+        assert_eq!(
+            draft_scale(1000.0 * at_budget, viewport),
+            MIN_DRAFT_SCALE,
+            "never below"
+        );
+    }
+
+    #[test]
+    fn one_slow_draft_moves_the_scale_by_one_step_at_most() {
+        let viewport = [800, 600];
+        // Steady drafts at a cost that asks for 0.8 of the resolution: drawn at 0.75.
+        let steady = DRAFT_BUDGET_MS / (0.8f64.powi(2) * 800.0 * 600.0);
+        let steady_drafts = |mut running: Option<f64>| {
+            for _ in 0..10 {
+                running = Some(running_cost(running, steady));
+            }
+            running.expect("ten drafts")
+        };
+        let settled = steady_drafts(None);
+        assert_eq!(draft_scale(settled, viewport), 0.75);
+        // One draft three times as slow (the window's frame took the cores): 0.625, where
+        // following that draft alone would give √(1/3) · 0.8 = 0.46, three steps down.
+        let after = running_cost(Some(settled), 3.0 * steady);
+        assert!(
+            (after - 1.5 * steady).abs() < 1e-12 * steady,
+            "a quarter of the way: {after}"
+        );
+        assert_eq!(draft_scale(after, viewport), 0.625);
+        // Back to steady drafts, the scale comes back.
+        assert_eq!(draft_scale(steady_drafts(Some(after)), viewport), 0.75);
     }
 
     #[test]
