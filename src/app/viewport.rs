@@ -383,7 +383,7 @@ impl Viewport {
             Some(Quality::Draft) => format!(
                 "{} updates/s · draft at {:.0} %",
                 self.updates.len(),
-                100.0 * self.draft_scale
+                100.0 * self.shown_scale()
             ),
             Some(Quality::Full) if self.msaa => "full frame, MSAA".to_owned(),
             Some(Quality::Full) => "full frame".to_owned(),
@@ -393,6 +393,15 @@ impl Viewport {
             "{quality} · {:.1} ms · {} triangles · {}",
             self.frame_ms, self.triangles, self.context.adapter.name
         )
+    }
+
+    /// The width of the picture on show over the viewport's it was drawn for (the draft scale
+    /// it was drawn at, not the one the next draft will take).
+    fn shown_scale(&self) -> f32 {
+        match (&self.picture, &self.shown) {
+            (Some(picture), Some(shown)) => picture.size[0] as f32 / shown.size[0].max(1) as f32,
+            _ => 1.0,
+        }
     }
 
     /// Takes finished pictures and asks for the next ones: a draft whenever the picture on show
