@@ -20,10 +20,11 @@ use crate::scene::{Camera, Projection, Scene};
 /// How long the scene must stay unchanged before the full-quality frame is drawn.
 pub const SETTLE: Duration = Duration::from_millis(250);
 /// Milliseconds a draft frame may take (drawn and read back). On a CPU rasterizer the draft
-/// shares the cores with the window, whose own frame sets the rate: at 10 ms a dragged slider
-/// on `scenes/sphere.toml` updates as often as on an empty viewport (29 a second under Xvfb,
-/// drafts at a quarter to 7/8 of the resolution), at 25 ms (sharper drafts) 26, and on
-/// `scenes/teapot.toml` 30 against 25. On a GPU a full-resolution draft fits either budget.
+/// shares the cores with the window, whose own frame sets the rate: with the host busy, at
+/// 10 ms a dragged slider on `scenes/sphere.toml` updated as often as an empty viewport (29 a
+/// second under Xvfb, drafts at a quarter to 7/8 of the resolution), at 25 ms (sharper
+/// drafts) 26, and on `scenes/teapot.toml` 30 against 25 (README, "The viewport"). On a GPU
+/// a full-resolution draft fits either budget.
 const DRAFT_BUDGET_MS: f64 = 10.0;
 /// The smallest fraction of the viewport's resolution a draft is drawn at.
 const MIN_DRAFT_SCALE: f32 = 0.25;
