@@ -169,6 +169,11 @@ struct PatchIterate {
     found: bool,
 }
 
+// |p(u, v) − (o + t d)|: how far the iterate lies from the ray (PatchIterate::residual).
+fn residual(last: PatchIterate, o: vec3<f32>, d: vec3<f32>) -> f32 {
+    return length(last.at.p - (o + last.t * d));
+}
+
 // Up to `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters
 // clamped to the patch, leaving after the first once the residual is below `settled` (0: every
 // step is taken); the last iterate evaluated once (ray_patch). Lavapipe leaves the loop once
@@ -221,7 +226,7 @@ struct SurfaceHit {
 // the caller shades the interpolated point there, so a fragment pays for no second surface.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
     let last = ray_patch(net, o, d, seed, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_SETTLED);
-    let converged = last.found && length(last.at.p - (o + last.t * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    let converged = last.found && residual(last, o, d) < FRAGMENT_NEWTON_TOLERANCE;
     return SurfaceHit(point_from(last.at, last.uv, outward), converged);
 }
 
@@ -267,7 +272,7 @@ fn body_point_in_front(p: vec3<f32>, d: vec3<f32>) -> vec4<f32> {
     let seed = body_seed(p);
     let net = load_net(seed.index);
     let last = ray_patch(net, p, d, seed.uv, JOIN_NEWTON_STEPS, 0.0);
-    let in_front = last.found && last.t < 0.0 && length(last.at.p - (p + last.t * d)) < FRAGMENT_NEWTON_TOLERANCE;
+    let in_front = last.found && last.t < 0.0 && residual(last, p, d) < FRAGMENT_NEWTON_TOLERANCE;
     return vec4<f32>(last.at.p, select(0.0, 1.0, in_front));
 }
 

@@ -76,16 +76,16 @@ pub struct Viewport {
     /// The picture on show (drawn by [`super::picture::PictureCallback`]).
     picture: Option<Arc<egui::ColorImage>>,
     shown: Option<Shown>,
-    /// The last request to each drawer: the scene, the viewport size it was for, and its sequence.
+    /// The last request to each drawer: the scene, the viewport size it was for, and the draft
+    /// scale or whether MSAA was on.
     asked_draft: Option<(Arc<Scene>, [u32; 2], f32)>,
     asked_full: Option<(Arc<Scene>, [u32; 2], bool)>,
     sequence: u64,
     /// When the scene or the size last changed.
     changed_at: Instant,
     last_seen: Option<(Arc<Scene>, [u32; 2])>,
-    /// Fraction of the viewport's resolution drafts are drawn at, adapted to [`DRAFT_BUDGET_MS`].
-    draft_scale: f32,
-    /// Running milliseconds per pixel of the drafts (see [`DRAFT_COST_WEIGHT`]).
+    /// Running milliseconds per pixel of the drafts (see [`DRAFT_COST_WEIGHT`]); the draft
+    /// scale follows from it and the viewport's size ([`draft_scale`]).
     draft_cost: Option<f64>,
     /// When recent pictures were put on show (for the updates-per-second label).
     updates: VecDeque<Instant>,
@@ -143,7 +143,6 @@ impl Viewport {
             sequence: 0,
             changed_at: Instant::now(),
             last_seen: None,
-            draft_scale: 1.0,
             draft_cost: None,
             updates: VecDeque::new(),
             msaa: true,
@@ -427,12 +426,13 @@ impl Viewport {
             .shown
             .as_ref()
             .is_some_and(|s| Arc::ptr_eq(&s.scene, scene) && s.size == size);
+        let scale = self.draft_cost.map_or(1.0, |cost| draft_scale(cost, size));
         let asked_draft = self
             .asked_draft
             .as_ref()
-            .is_some_and(|(s, sz, scale)| Arc::ptr_eq(s, scene) && *sz == size && *scale == self.draft_scale);
+            .is_some_and(|(s, sz, asked)| Arc::ptr_eq(s, scene) && *sz == size && *asked == scale);
         if !current && !asked_draft {
-            let draft = [size[0], size[1]].map(|side| ((side as f32 * self.draft_scale).round() as u32).max(1));
+            let draft = size.map(|side| ((side as f32 * scale).round() as u32).max(1));
             self.sequence += 1;
             self.draft.request(Request {
                 quality: Quality::Draft,
@@ -443,7 +443,7 @@ impl Viewport {
                 samples: 1,
                 truth: false,
             });
-            self.asked_draft = Some((Arc::clone(scene), size, self.draft_scale));
+            self.asked_draft = Some((Arc::clone(scene), size, scale));
         }
         let still = now - self.changed_at >= SETTLE && !pointer_down;
         let full_shown = current && self.shown.as_ref().is_some_and(|s| s.quality == Quality::Full);
@@ -470,15 +470,13 @@ impl Viewport {
     }
 
     /// Puts a finished picture on show unless a newer one, or the full picture of the same
-    /// scene, already is; adapts the draft scale.
+    /// scene, already is; updates the drafts' running cost.
     fn receive(&mut self, drawn: Drawn, now: Instant) {
         let quality = drawn.request.quality;
         if quality == Quality::Draft {
             let [w, h] = drawn.request.size;
             let cost = drawn.ms / (f64::from(w) * f64::from(h)).max(1.0);
-            let running = running_cost(self.draft_cost, cost);
-            self.draft_cost = Some(running);
-            self.draft_scale = draft_scale(running, drawn.request.viewport);
+            self.draft_cost = Some(running_cost(self.draft_cost, cost));
         }
         let replaces = self.shown.as_ref().is_none_or(|s| {
             let on_show = Picture {
