@@ -56,26 +56,8 @@ fn print_result(text: &str) -> ExitCode {
     }
 }
 
-/// Keeps freed memory for reuse instead of handing the top of the heap back to the system at
-/// once (glibc's M_TRIM_THRESHOLD, 64 MB). Lavapipe frees about 13 MB of bins after every frame
-/// of the plate at 1280x720; at glibc's default the heap was trimmed each frame and faulted back
-/// in, 3,400 fresh pages a frame on the thread that feeds the rasterizer, a quarter of the
-/// frame. 32 MB was enough to stop it; 64 leaves room for larger frames.
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-fn keep_freed_memory() {
-    const KEPT_FREED_BYTES: libc::c_int = 64 << 20;
-    // SAFETY: mallopt only changes allocator settings and is called before any thread starts.
-    let accepted = unsafe { libc::mallopt(libc::M_TRIM_THRESHOLD, KEPT_FREED_BYTES) };
-    if accepted == 0 {
-        eprintln!("warning: glibc refused M_TRIM_THRESHOLD; frames may fault freed memory back in");
-    }
-}
-
-#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-fn keep_freed_memory() {}
-
 fn main() -> ExitCode {
-    keep_freed_memory();
+    shading_explorer::render::gpu::keep_freed_memory();
     let args = Cli::parse();
     let result = match &args.command {
         Some(Command::Eval(a)) => cli::eval(a),

@@ -56,6 +56,25 @@ pub fn gpu_required() -> bool {
     std::env::var_os("SHADING_EXPLORER_REQUIRE_GPU").is_some_and(|v| v == "1")
 }
 
+/// Keeps freed memory for reuse instead of handing the top of the heap back to the system at
+/// once (glibc's M_TRIM_THRESHOLD, 64 MB). Lavapipe frees about 13 MB of bins after every frame
+/// of the plate at 1280x720; at glibc's default the heap was trimmed each frame and faulted back
+/// in, 3,400 fresh pages a frame on the thread that feeds the rasterizer, a quarter of the
+/// frame. 32 MB was enough to stop it; 64 leaves room for larger frames.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+pub fn keep_freed_memory() {
+    const KEPT_FREED_BYTES: libc::c_int = 64 << 20;
+    // SAFETY: mallopt takes no pointers and only changes glibc's settings, under its own lock.
+    let accepted = unsafe { libc::mallopt(libc::M_TRIM_THRESHOLD, KEPT_FREED_BYTES) };
+    if accepted == 0 {
+        eprintln!("warning: glibc refused M_TRIM_THRESHOLD; frames may fault freed memory back in");
+    }
+}
+
+/// Keeps freed memory for reuse (nothing to do where the allocator is not glibc's).
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+pub fn keep_freed_memory() {}
+
 /// For test suites: what `made` holds, or `None` after saying why the test skips; panics
 /// instead when [`gpu_required`].
 pub fn or_skip<T>(made: Result<T, GpuError>) -> Option<T> {
