@@ -16,6 +16,8 @@ struct Object {
     // x: how far vs_join moves a join triangle's vertices toward the eye (join_shift).
     join_shift: vec4<f32>,
     material: Material,
+    // x: the object's index + 1, which the surface pass writes for the deferred colour pass.
+    key: vec4<u32>,
 }
 
 // +1 where ∂p/∂u × ∂p/∂v points out of the teapot (TEAPOT_OUTWARD).
@@ -203,4 +205,80 @@ fn fs_sphere_exact(in: FragmentIn) -> @location(0) vec4<f32> {
 @fragment
 fn fs_vertex_lit(in: ColorIn) -> @location(0) vec4<f32> {
     return vec4<f32>(in.color, 1.0);
+}
+
+// The deferred exact teapot (a renderer without multisampling): the surface pass writes, for
+// each pixel a teapot covers, what its solve starts from (surface_seed), and the colour pass
+// solves and shades each such pixel once (fs_resolve_teapot). Forward, lavapipe shaded each
+// 4x4 block a small triangle touched for that triangle, so the blocks along the outline
+// mesh's edges were solved several times over. The surface buffer, read by the colour pass:
+@group(1) @binding(0) var t_surface: texture_2d<u32>;
+
+// A unit vector folded onto the octahedron |x| + |y| + |z| = 1 and flattened to [−1, 1]².
+fn octahedral(n: vec3<f32>) -> vec2<f32> {
+    let p = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
+    if n.z >= 0.0 {
+        return p;
+    }
+    return (1.0 - abs(p.yx)) * select(vec2<f32>(-1.0), vec2<f32>(1.0), p >= vec2<f32>(0.0));
+}
+
+// The unit vector `octahedral` flattened to e.
+fn from_octahedral(e: vec2<f32>) -> vec3<f32> {
+    let z = 1.0 - abs(e.x) - abs(e.y);
+    let fold = max(-z, 0.0);
+    let xy = e - fold * select(vec2<f32>(-1.0), vec2<f32>(1.0), e >= vec2<f32>(0.0));
+    return normalize(vec3<f32>(xy, z));
+}
+
+// What the colour pass needs of a teapot fragment: x the seed (u, v) in 16-bit fractions,
+// y the interpolated normal (the fallback's; octahedral, 16 bits a coordinate), z the
+// object's key × 256 + the patch, w the depth (the point comes back from it).
+fn surface_seed(in: FragmentIn) -> vec4<u32> {
+    let patch_index = u32(max(round(in.surface.z), 0.0));
+    let n = safe_normalize(in.world_normal);
+    let normal = pack2x16snorm(select(vec2<f32>(0.0), octahedral(n.xyz), n.w != 0.0));
+    return vec4<u32>(pack2x16unorm(in.surface.xy), normal, (u_object.key.x << 8u) | patch_index, bitcast<u32>(in.clip.z));
+}
+
+@fragment
+fn fs_surface_seed(in: FragmentIn) -> @location(0) vec4<u32> {
+    return surface_seed(in);
+}
+
+// The join triangles' surface pass: as fs_fragment_exact_join, a fragment with the body in
+// front of its point is discarded, so the patches decide which is nearer.
+@fragment
+fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec4<u32> {
+    let fragment = teapot_fragment(in);
+    if fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0 {
+        discard;
+    }
+    return surface_seed(in);
+}
+
+// The colour pass's triangle over the whole image at the far plane: its depth test (greater)
+// passes only where the surface pass drew, its object's scissor keeps it to the object.
+@vertex
+fn vs_resolve(@builtin(vertex_index) k: u32) -> @builtin(position) vec4<f32> {
+    let corner = vec2<f32>(f32((k << 1u) & 2u), f32(k & 2u));
+    return vec4<f32>(2.0 * corner - 1.0, 1.0, 1.0);
+}
+
+// The exact teapot from its surface seed: the fragment's point from the depth, then as
+// fs_fragment_exact. Pixels of other objects are discarded.
+@fragment
+fn fs_resolve_teapot(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
+    let seed = textureLoad(t_surface, vec2<i32>(pixel.xy), 0);
+    if (seed.z >> 8u) != u_object.key.x {
+        discard;
+    }
+    let ndc = vec2<f32>(2.0 * pixel.x / u_frame.viewport.x - 1.0, 1.0 - 2.0 * pixel.y / u_frame.viewport.y);
+    let world = u_frame.world_from_clip * vec4<f32>(ndc, bitcast<f32>(seed.w), 1.0);
+    var in: FragmentIn;
+    in.clip = pixel;
+    in.world_position = world.xyz / world.w;
+    in.world_normal = from_octahedral(unpack2x16snorm(seed.y));
+    in.surface = vec3<f32>(unpack2x16unorm(seed.x), f32(seed.z & 255u));
+    return teapot_colour(in, teapot_fragment(in).exact);
 }

@@ -52,6 +52,8 @@ fn wgsl_type_name(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String
 fn mirrored_type(field: &dyn std::any::Any) -> &'static str {
     if field.is::<[f32; 4]>() {
         "vec4<f32>"
+    } else if field.is::<[u32; 4]>() {
+        "vec4<u32>"
     } else if field.is::<u32>() {
         "u32"
     } else if field.is::<GpuFlags>() {
@@ -206,6 +208,16 @@ fn gpu_layout_matches_wgsl() {
                 ("eye", offset_of!(GpuFrame, eye), mirrored_type(&frame.eye)),
                 ("forward", offset_of!(GpuFrame, forward), mirrored_type(&frame.forward)),
                 ("display", offset_of!(GpuFrame, display), mirrored_type(&frame.display)),
+                (
+                    "world_from_clip",
+                    offset_of!(GpuFrame, world_from_clip),
+                    mirrored_type(&frame.world_from_clip),
+                ),
+                (
+                    "viewport",
+                    offset_of!(GpuFrame, viewport),
+                    mirrored_type(&frame.viewport),
+                ),
             ],
         ),
         (
@@ -256,6 +268,7 @@ fn gpu_layout_matches_wgsl() {
                     offset_of!(GpuObject, material),
                     mirrored_type(&object.material),
                 ),
+                ("key", offset_of!(GpuObject, key), mirrored_type(&object.key)),
             ],
         ),
     ];
@@ -998,4 +1011,53 @@ fn plane_and_teapot_facet_normals_match_on_gpu_and_cpu() {
             compare_with_cpu(&cpu, &gpu.render(&scene, w, h).expect("GPU render"), &what);
         }
     }
+}
+
+/// The deferred exact teapot (one sample a pixel: a surface pass, then each pixel solved
+/// once) matches the CPU renderer on the plate and on teapot.toml, and the forward one (what
+/// 4x MSAA draws) matches it inside the teapot, away from the outline, where coverage does
+/// not decide.
+#[test]
+fn deferred_and_forward_exact_teapots_match_the_cpu() {
+    let Some(mut deferred) = gpu(Offscreen::new) else {
+        return;
+    };
+    let Some(context) = gpu(GpuContext::new) else { return };
+    let mut forward = Offscreen::with_samples(context, 4);
+    let load = |name: &str| scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name)).expect("shipped");
+    let plate = load("scenes/redbook-teapots.toml");
+    let cpu = cpu_render(&plate, 400, 480, SphereMode::Tessellated);
+    compare_with_cpu(
+        &cpu,
+        &deferred.render(&plate, 400, 480).expect("GPU render"),
+        "the plate, deferred",
+    );
+    let teapot = load("scenes/teapot.toml");
+    let (w, h) = (256, 256);
+    let cpu = cpu_render(&teapot, w, h, SphereMode::Tessellated);
+    compare_with_cpu(
+        &cpu,
+        &deferred.render(&teapot, w, h).expect("GPU render"),
+        "teapot.toml, deferred",
+    );
+    let multisampled = forward.render(&teapot, w, h).expect("GPU render");
+    let away_from_outline = |x: u32, y: u32| {
+        let near = |d: u32| {
+            x.checked_sub(d)
+                .zip(y.checked_sub(d))
+                .is_some_and(|(a, b)| a + 2 * d < w && b + 2 * d < h)
+        };
+        near(2) && (x - 2..=x + 2).all(|u| (y - 2..=y + 2).all(|v| !silhouette(&cpu, u, v)))
+    };
+    let (mut inside, mut worst) = (0, 0u8);
+    for y in 0..h {
+        for x in 0..w {
+            if cpu.objects[(y * w + x) as usize] != FrameBuffer::BACKGROUND && away_from_outline(x, y) {
+                inside += 1;
+                worst = worst.max(pixel_difference(&cpu, &multisampled, x, y));
+            }
+        }
+    }
+    assert!(inside > 2_000, "{inside} pixels inside the teapot");
+    assert!(worst <= 2, "the forward (MSAA) teapot is off by {worst}/255 inside");
 }

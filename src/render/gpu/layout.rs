@@ -61,6 +61,10 @@ pub struct GpuFrame {
     pub forward: [f32; 4],
     /// x: the exposure every displayed colour is multiplied by before clamping.
     pub display: [f32; 4],
+    /// The inverse of clip_from_world (the deferred colour pass's points from their depth).
+    pub world_from_clip: [[f32; 4]; 4],
+    /// xy: the image's width and height in pixels.
+    pub viewport: [f32; 4],
 }
 
 /// WGSL `Flags`: the switches of the lighting, one word each.
@@ -95,6 +99,8 @@ pub struct GpuObject {
     pub join_shift: [f32; 4],
     /// The object's material.
     pub material: GpuMaterial,
+    /// x: the object's index + 1, which the surface pass writes for the deferred colour pass.
+    pub key: [u32; 4],
 }
 
 fn v4(v: Vec3, w: f32) -> [f32; 4] {
@@ -151,13 +157,19 @@ impl GpuFrame {
             eye: v4(scene.camera.eye, if perspective { 1.0 } else { 0.0 }),
             forward: v4(forward, 0.0),
             display: [scene.exposure, 0.0, 0.0, 0.0],
+            world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
+            viewport: [0.0; 4],
         }
     }
 
     /// The frame for `view`.
     #[must_use]
     pub fn for_view(scene: &Scene, view: &View, light_count: usize) -> Self {
-        Self::new(scene, view.clip_from_world, light_count)
+        Self {
+            world_from_clip: view.world_from_clip.to_cols_array_2d(),
+            viewport: [view.width as f32, view.height as f32, 0.0, 0.0],
+            ..Self::new(scene, view.clip_from_world, light_count)
+        }
     }
 }
 
@@ -175,10 +187,15 @@ impl GpuFlags {
 }
 
 impl GpuObject {
-    /// The object's transform, `material` (resolved by the scene), the eye of `view` in its
+    /// Object `index`'s transform, `material` (resolved by the scene), the eye of `view` in its
     /// space and its join triangles' `join_shift`, as the shader reads them.
     #[must_use]
-    pub fn new(object: &ObjectSpec, material: Material, view: &crate::render::View, join_shift: f32) -> Self {
+    pub fn new(
+        (index, object): (usize, &ObjectSpec),
+        material: Material,
+        view: &crate::render::View,
+        join_shift: f32,
+    ) -> Self {
         let transform = object.transform();
         let object_from_world = transform.world_from_object().inverse();
         Self {
@@ -188,6 +205,7 @@ impl GpuObject {
             eye: view.eye_in(object_from_world).to_array(),
             join_shift: [join_shift, 0.0, 0.0, 0.0],
             material: GpuMaterial::new(&material),
+            key: [index as u32 + 1, 0, 0, 0],
         }
     }
 }

@@ -33,6 +33,10 @@ pub const EVAL_WGSL: &str = include_str!("../../../shaders/eval.wgsl");
 /// Depth buffer format of every pass.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// Format of the surface buffer the deferred exact teapot's surface pass writes (`surface_seed`
+/// in mesh.wgsl: seed, fallback normal, key and patch, depth).
+pub const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
 /// The mesh shader module's source: the lighting and surface functions, then the pipeline.
 #[must_use]
 pub fn mesh_shader_source() -> String {
@@ -315,8 +319,18 @@ pub struct MeshRenderer {
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
     /// The mesh, the object index, the pipeline and the indices of each draw of the last
-    /// prepared frame.
+    /// prepared frame's colour pass (after its resolves).
     draws: Vec<(MeshKey, usize, Specialization, Range<u32>)>,
+    /// The same for its surface pass (the deferred exact teapots), and their colour pass's
+    /// resolves, one per object.
+    surface_draws: Vec<(MeshKey, usize, Specialization, Range<u32>)>,
+    resolves: Vec<Resolve>,
+    /// The surface buffer's binding (group 1) and the layout of the pipelines that read it.
+    surface_layout: wgpu::BindGroupLayout,
+    resolve_pipeline_layout: wgpu::PipelineLayout,
+    surface_binding: Option<wgpu::BindGroup>,
+    /// The last prepared frame's size in pixels (the scissor the resolves leave behind).
+    viewport: [u32; 2],
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
     /// Each object's tessellation level in the last prepared frame.
@@ -359,6 +373,24 @@ impl MeshRenderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
+        let surface_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("surface buffer"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        let resolve_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh resolve"),
+            bind_group_layouts: &[Some(&layout), Some(&surface_layout)],
+            immediate_size: 0,
+        });
         let frame = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame"),
             size: size_of::<GpuFrame>() as u64,
@@ -388,6 +420,12 @@ impl MeshRenderer {
             bind_group,
             meshes: HashMap::new(),
             draws: Vec::new(),
+            surface_draws: Vec::new(),
+            resolves: Vec::new(),
+            surface_layout,
+            resolve_pipeline_layout,
+            surface_binding: None,
+            viewport: [0, 0],
             scratch_lights: Vec::new(),
             scratch_objects: Vec::new(),
             scratch_levels: Vec::new(),
@@ -459,7 +497,7 @@ impl MeshRenderer {
         self.scratch_objects
             .extend(self.scratch_levels.iter().enumerate().map(|(i, &level)| {
                 let shift = if outline_only(scene, i) { join_shift(level) } else { 0.0 };
-                GpuObject::new(&scene.objects[i], scene.material(i), view, shift)
+                GpuObject::new((i, &scene.objects[i]), scene.material(i), view, shift)
             }));
         let frame = GpuFrame::for_view(scene, view, scene.lights.len());
         if self.frame_contents != Some(frame) {
@@ -476,6 +514,9 @@ impl MeshRenderer {
             );
         }
         self.draws.clear();
+        self.surface_draws.clear();
+        self.resolves.clear();
+        self.viewport = [view.width, view.height];
         self.triangles = 0;
         let lighting = LightingSpecialization::of(scene);
         for (index, object) in scene.objects.iter().enumerate() {
@@ -516,13 +557,39 @@ impl MeshRenderer {
                 front_faces_only: object.shape.front_faces_only(),
             };
             let (count, join) = (mesh.index_count, mesh.join.clone());
-            for (specialization, indices) in split_at_joins(specialization, count, join) {
-                let (module, layout, format, samples) =
-                    (&self.module, &self.pipeline_layout, self.format, self.samples);
+            let deferred = self.samples == 1 && surface == Surface::ExactTeapot;
+            let layouts = [&self.pipeline_layout, &self.resolve_pipeline_layout];
+            let (module, format, samples) = (&self.module, self.format, self.samples);
+            let mut build = |key: Specialization| {
                 self.pipelines
-                    .entry(specialization)
-                    .or_insert_with_key(|key| build_pipeline(device, module, layout, format, samples, key));
-                self.draws.push((key, index, specialization, indices));
+                    .entry(key)
+                    .or_insert_with_key(|key| build_pipeline(device, module, layouts, format, samples, key));
+            };
+            for (specialization, indices) in split_at_joins(specialization, count, join) {
+                if deferred {
+                    let seeded = Specialization {
+                        surface: specialization.surface.seeded(),
+                        ..specialization
+                    };
+                    build(seeded);
+                    self.surface_draws.push((key, index, seeded, indices));
+                } else {
+                    build(specialization);
+                    self.draws.push((key, index, specialization, indices));
+                }
+            }
+            if deferred {
+                let resolve = Specialization {
+                    surface: Surface::ExactTeapotResolve,
+                    front_faces_only: false,
+                    ..specialization
+                };
+                build(resolve);
+                self.resolves.push(Resolve {
+                    object: index,
+                    specialization: resolve,
+                    scissor: object_scissor(scene, index, view),
+                });
             }
         }
         let frame_number = self.frame_number;
@@ -532,13 +599,64 @@ impl MeshRenderer {
         self.background = wgpu::Color { r, g, b, a: 1.0 };
     }
 
-    /// Records the draws of the last prepared frame.
+    /// Whether the last prepared frame has a surface pass ([`MeshRenderer::paint_surfaces`]
+    /// before [`MeshRenderer::paint`]): deferred exact teapots, drawn without multisampling.
+    #[must_use]
+    pub fn has_surface_pass(&self) -> bool {
+        !self.surface_draws.is_empty()
+    }
+
+    /// Binds the surface buffer the colour pass reads (a [`SURFACE_FORMAT`] texture of the
+    /// frame's size, which the surface pass draws into); call it when that texture is made.
+    pub fn bind_surface_buffer(&mut self, device: &wgpu::Device, view: &wgpu::TextureView) {
+        self.surface_binding = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("surface buffer"),
+            layout: &self.surface_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(view),
+            }],
+        }));
+    }
+
+    /// Records the surface pass of the last prepared frame: into a [`SURFACE_FORMAT`] target
+    /// cleared to zero and the depth buffer the colour pass then loads.
+    pub fn paint_surfaces(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.paint_draws(pass, &self.surface_draws);
+    }
+
+    /// Records the colour pass of the last prepared frame: the deferred teapots' resolves
+    /// (reading the buffer [`MeshRenderer::bind_surface_buffer`] bound), then the other draws.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if let Some(surface) = &self.surface_binding {
+            for resolve in &self.resolves {
+                let Some(pipeline) = self.pipelines.get(&resolve.specialization) else {
+                    continue;
+                };
+                let [x, y, width, height] = resolve.scissor;
+                if width == 0 || height == 0 {
+                    continue;
+                }
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[self.objects.offset(resolve.object)]);
+                pass.set_bind_group(1, surface, &[]);
+                pass.set_scissor_rect(x, y, width, height);
+                pass.draw(0..3, 0..1);
+            }
+        }
+        if !self.resolves.is_empty() {
+            let [width, height] = self.viewport;
+            pass.set_scissor_rect(0, 0, width, height);
+        }
+        self.paint_draws(pass, &self.draws);
+    }
+
+    fn paint_draws(&self, pass: &mut wgpu::RenderPass<'_>, draws: &[(MeshKey, usize, Specialization, Range<u32>)]) {
         // One draw per object, its transform and material bound by a dynamic offset; objects
         // that share a mesh or a pipeline share it, bound again only when it changes.
         let mut bound: Option<&MeshKey> = None;
         let mut bound_pipeline: Option<&Specialization> = None;
-        for (key, index, specialization, indices) in &self.draws {
+        for (key, index, specialization, indices) in draws {
             let (Some(mesh), Some(pipeline)) = (self.meshes.get(key), self.pipelines.get(specialization)) else {
                 continue;
             };
@@ -573,6 +691,70 @@ enum Surface {
     /// ([`crate::geometry::join_indices`]), hidden where the body is in front
     /// (`fs_fragment_exact_join`).
     ExactTeapotJoin,
+    /// The deferred exact teapot's surface pass: its seed into the surface buffer
+    /// (`fs_surface_seed`).
+    ExactTeapotSeed,
+    /// The same on the join triangles, hidden where the body is in front (`fs_surface_seed_join`).
+    ExactTeapotJoinSeed,
+    /// The deferred exact teapot's colour pass: each pixel of the object solved and shaded
+    /// from the surface buffer, once (`fs_resolve_teapot`).
+    ExactTeapotResolve,
+}
+
+impl Surface {
+    /// The surface pass's twin of a forward exact teapot surface (itself for any other).
+    fn seeded(self) -> Self {
+        match self {
+            Surface::ExactTeapot => Surface::ExactTeapotSeed,
+            Surface::ExactTeapotJoin => Surface::ExactTeapotJoinSeed,
+            other => other,
+        }
+    }
+}
+
+/// A deferred teapot's colour pass draw: its object, pipeline and scissor rectangle (x, y,
+/// width, height in pixels, around its box's projection, [`object_scissor`]).
+struct Resolve {
+    object: usize,
+    specialization: Specialization,
+    scissor: [u32; 4],
+}
+
+/// The teapot's box in its own space: its control points' (the surface lies in their hull).
+fn teapot_box() -> [glam::Vec3; 2] {
+    static BOX: std::sync::OnceLock<[glam::Vec3; 2]> = std::sync::OnceLock::new();
+    *BOX.get_or_init(|| {
+        let points = crate::geometry::teapot_patches()
+            .iter()
+            .flat_map(|p| p.control.iter().flatten());
+        points.fold([glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY], |[lo, hi], &p| {
+            [lo.min(p), hi.max(p)]
+        })
+    })
+}
+
+/// The pixels teapot `index` of `scene` can cover in `view`, as a scissor rectangle (x, y,
+/// width, height): its box's corners projected, widened by a pixel, or the whole image where a
+/// corner lies behind the eye.
+fn object_scissor(scene: &Scene, index: usize, view: &View) -> [u32; 4] {
+    let world_from_object = scene.objects[index].transform().world_from_object();
+    let [lo_box, hi_box] = teapot_box();
+    let size = glam::Vec2::new(view.width as f32, view.height as f32);
+    let (mut lo, mut hi) = (glam::Vec2::splat(f32::INFINITY), glam::Vec2::splat(f32::NEG_INFINITY));
+    for k in 0..8 {
+        let corner = glam::Vec3::select(glam::BVec3::new(k & 1 == 0, k & 2 == 0, k & 4 == 0), lo_box, hi_box);
+        let clip = view.clip(world_from_object.transform_point3(corner));
+        if clip.w <= 0.0 {
+            return [0, 0, view.width, view.height];
+        }
+        let ndc = clip.truncate().truncate() / clip.w;
+        let pixel = glam::Vec2::new(0.5 * (ndc.x + 1.0), 0.5 * (1.0 - ndc.y)) * size;
+        lo = lo.min(pixel);
+        hi = hi.max(pixel);
+    }
+    let lo = (lo - 1.0).floor().clamp(glam::Vec2::ZERO, size);
+    let hi = (hi + 1.0).ceil().clamp(glam::Vec2::ZERO, size);
+    [lo.x as u32, lo.y as u32, (hi.x - lo.x) as u32, (hi.y - lo.y) as u32]
 }
 
 /// The draws of a mesh of `count` indices with `specialization`: one, or for the exact teapot
@@ -660,15 +842,25 @@ struct Specialization {
     front_faces_only: bool,
 }
 
+/// Builds the pipeline for `key`: with `layouts[0]`, or `layouts[1]` (the surface buffer's
+/// group added) for the deferred teapots' resolve.
 fn build_pipeline(
     device: &wgpu::Device,
     module: &wgpu::ShaderModule,
-    layout: &wgpu::PipelineLayout,
+    layouts: [&wgpu::PipelineLayout; 2],
     format: wgpu::TextureFormat,
     samples: u32,
     key: &Specialization,
 ) -> wgpu::RenderPipeline {
+    let resolve = key.surface == Surface::ExactTeapotResolve;
+    let target = match key.surface {
+        Surface::ExactTeapotSeed | Surface::ExactTeapotJoinSeed => SURFACE_FORMAT,
+        _ => format,
+    };
     let (vs, fs) = match (key.frequency, key.surface) {
+        (_, Surface::ExactTeapotSeed) => ("vs_fragment_lit", "fs_surface_seed"),
+        (_, Surface::ExactTeapotJoinSeed) => ("vs_join", "fs_surface_seed_join"),
+        (_, Surface::ExactTeapotResolve) => ("vs_resolve", "fs_resolve_teapot"),
         (ShadingFrequency::Vertex, _) => ("vs_vertex_lit", "fs_vertex_lit"),
         (_, Surface::Interpolated) => ("vs_fragment_lit", "fs_fragment_lit"),
         (_, Surface::ExactSphere) => ("vs_fragment_lit", "fs_sphere_exact"),
@@ -687,18 +879,25 @@ fn build_pipeline(
         constants: &constants,
         ..wgpu::PipelineCompilationOptions::default()
     };
+    let vertices = [Some(wgpu::VertexBufferLayout {
+        array_stride: size_of::<[f32; 9]>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
+    })];
+    // The resolve's triangle at the far plane passes only where the surface pass drew.
+    let (depth_write, depth_compare) = if resolve {
+        (false, wgpu::CompareFunction::Greater)
+    } else {
+        (true, wgpu::CompareFunction::Less)
+    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(vs),
-        layout: Some(layout),
+        layout: Some(layouts[usize::from(resolve)]),
         vertex: wgpu::VertexState {
             module,
             entry_point: Some(vs),
             compilation_options: options.clone(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: size_of::<[f32; 9]>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
-            })],
+            buffers: if resolve { &[] } else { &vertices },
         },
         primitive: wgpu::PrimitiveState {
             cull_mode: key.front_faces_only.then_some(wgpu::Face::Back),
@@ -706,8 +905,8 @@ fn build_pipeline(
         },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
+            depth_write_enabled: Some(depth_write),
+            depth_compare: Some(depth_compare),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
@@ -719,7 +918,7 @@ fn build_pipeline(
             module,
             entry_point: Some(fs),
             compilation_options: options,
-            targets: &[Some(format.into())],
+            targets: &[Some(target.into())],
         }),
         multiview_mask: None,
         cache: None,

@@ -1,6 +1,6 @@
 //! Rendering into a texture and reading it back: `render --backend gpu`, `bench`, screenshots.
 
-use super::{DEPTH_FORMAT, GpuContext, GpuError, MeshRenderer};
+use super::{DEPTH_FORMAT, GpuContext, GpuError, MeshRenderer, SURFACE_FORMAT};
 use crate::render::View;
 use crate::scene::Scene;
 
@@ -16,6 +16,8 @@ struct Target {
     /// The multisampled colour buffer that resolves into `color` (none without MSAA).
     multisampled: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
+    /// The deferred exact teapots' surface buffer (none with MSAA, which draws them forward).
+    surface: Option<wgpu::TextureView>,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
@@ -61,6 +63,15 @@ impl Target {
             wgpu::TextureUsages::RENDER_ATTACHMENT,
             samples,
         );
+        let surface = (samples == 1).then(|| {
+            texture(
+                "surface buffer",
+                SURFACE_FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+                1,
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
+        });
         // Rows of a texture-to-buffer copy must be padded to 256 bytes.
         let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
@@ -76,6 +87,7 @@ impl Target {
             color_texture,
             multisampled,
             depth: depth_texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            surface,
             readback,
             padded_row,
         }
@@ -154,7 +166,11 @@ impl Offscreen {
             .as_ref()
             .is_none_or(|t| (t.width, t.height) != (width, height));
         if resized {
-            self.target = Some(Target::new(device, width, height, self.samples));
+            let target = Target::new(device, width, height, self.samples);
+            if let Some(surface) = &target.surface {
+                self.renderer.bind_surface_buffer(device, surface);
+            }
+            self.target = Some(target);
         }
         let target = self.target.as_ref().expect("made above");
         let view = View::new(scene, width, height);
@@ -162,7 +178,40 @@ impl Offscreen {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("offscreen"),
         });
+        let surface_pass = target.surface.as_ref().filter(|_| self.renderer.has_surface_pass());
+        if let Some(surface) = surface_pass {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("offscreen surfaces"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: surface,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.renderer.paint_surfaces(&mut pass);
+        }
         {
+            // After a surface pass, its depth is the colour pass's start.
+            let depth_load = if surface_pass.is_some() {
+                wgpu::LoadOp::Load
+            } else {
+                wgpu::LoadOp::Clear(1.0)
+            };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("offscreen"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -177,7 +226,7 @@ impl Offscreen {
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &target.depth,
                     depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
+                        load: depth_load,
                         store: wgpu::StoreOp::Discard,
                     }),
                     stencil_ops: None,
