@@ -1014,7 +1014,9 @@ fn plane_and_teapot_facet_normals_match_on_gpu_and_cpu() {
 }
 
 /// The deferred exact teapot (one sample a pixel: a surface pass, then each pixel solved
-/// once) matches the CPU renderer on the plate and on teapot.toml, and the forward one (what
+/// once) matches the CPU renderer on the plate and on teapot.toml drawn after a view of it
+/// moved aside (the surface buffer keeps the last frame where nothing is drawn), and the
+/// forward one (what
 /// 4x MSAA draws) matches it inside the teapot, away from the outline, where coverage does
 /// not decide.
 #[test]
@@ -1034,6 +1036,11 @@ fn deferred_and_forward_exact_teapots_match_the_cpu() {
     );
     let teapot = load("scenes/teapot.toml");
     let (w, h) = (256, 256);
+    // The surface buffer is not cleared between frames: what the last frame left where nothing
+    // is drawn now, its own key included, must not show.
+    let mut moved = teapot.clone();
+    moved.camera.target += Vec3::new(0.8, 0.5, 0.0);
+    deferred.render(&moved, w, h).expect("GPU render");
     let cpu = cpu_render(&teapot, w, h, SphereMode::Tessellated);
     compare_with_cpu(
         &cpu,

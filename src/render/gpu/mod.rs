@@ -620,7 +620,8 @@ impl MeshRenderer {
     }
 
     /// Records the surface pass of the last prepared frame: into a [`SURFACE_FORMAT`] target
-    /// cleared to zero and the depth buffer the colour pass then loads.
+    /// (not cleared: the resolves read only where this pass drew) and a cleared depth buffer
+    /// that the colour pass then loads.
     pub fn paint_surfaces(&self, pass: &mut wgpu::RenderPass<'_>) {
         self.paint_draws(pass, &self.surface_draws);
     }

@@ -187,7 +187,10 @@ impl Offscreen {
                     depth_slice: None,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        // Not cleared: the colour pass reads only where the surface pass drew
+                        // (its depth test), so a clear of 16 bytes a pixel bought nothing
+                        // (12 % of the plate's frame).
+                        load: wgpu::LoadOp::Load,
                         store: wgpu::StoreOp::Store,
                     },
                 })],
