@@ -234,15 +234,28 @@ fn from_octahedral(e: vec2<f32>) -> vec3<f32> {
 // What the colour pass needs of a teapot fragment: x the seed (u, v) in 16-bit fractions,
 // y the interpolated normal (the fallback's; octahedral, 16 bits a coordinate), z the
 // object's key × 256 + the patch, w the depth (the point comes back from it).
-fn surface_seed(in: FragmentIn) -> vec4<u32> {
+fn surface_seed(in: SurfaceIn) -> vec4<u32> {
     let patch_index = u32(max(round(in.surface.z), 0.0));
     let n = safe_normalize(in.world_normal);
     let normal = pack2x16snorm(select(vec2<f32>(0.0), octahedral(n.xyz), n.w != 0.0));
     return vec4<u32>(pack2x16unorm(in.surface.xy), normal, (u_object.key.x << 8u) | patch_index, bitcast<u32>(in.clip.z));
 }
 
+// What the surface pass interpolates: no world point (the colour pass has it from the depth).
+struct SurfaceIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(1) world_normal: vec3<f32>,
+    @location(2) surface: vec3<f32>,
+}
+
+@vertex
+fn vs_surface(vertex: VertexIn) -> SurfaceIn {
+    let lit = to_world(vertex);
+    return SurfaceIn(lit.clip, lit.world_normal, lit.surface);
+}
+
 @fragment
-fn fs_surface_seed(in: FragmentIn) -> @location(0) vec4<u32> {
+fn fs_surface_seed(in: SurfaceIn) -> @location(0) vec4<u32> {
     return surface_seed(in);
 }
 
@@ -254,7 +267,7 @@ fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec4<u32> {
     if fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0 {
         discard;
     }
-    return surface_seed(in);
+    return surface_seed(SurfaceIn(in.clip, in.world_normal, in.surface));
 }
 
 // The colour pass's triangle over the whole image at the far plane: its depth test (greater)

@@ -859,7 +859,7 @@ fn build_pipeline(
         _ => format,
     };
     let (vs, fs) = match (key.frequency, key.surface) {
-        (_, Surface::ExactTeapotSeed) => ("vs_fragment_lit", "fs_surface_seed"),
+        (_, Surface::ExactTeapotSeed) => ("vs_surface", "fs_surface_seed"),
         (_, Surface::ExactTeapotJoinSeed) => ("vs_join", "fs_surface_seed_join"),
         (_, Surface::ExactTeapotResolve) => ("vs_resolve", "fs_resolve_teapot"),
         (ShadingFrequency::Vertex, _) => ("vs_vertex_lit", "fs_vertex_lit"),
