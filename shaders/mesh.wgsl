@@ -148,7 +148,8 @@ fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
 }
 
 // The patch point a teapot fragment's view ray hits, refined from the interpolated (u, v),
-// in object space, with the ray's direction there.
+// in object space, with the ray's direction there; where the solve fails, the patch normal at
+// the interpolated (u, v) in `exact.point.normal`.
 struct TeapotFragment {
     exact: SurfaceHit,
     d: vec3<f32>,
@@ -158,16 +159,20 @@ fn teapot_fragment(in: FragmentIn) -> TeapotFragment {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
     let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
-    return TeapotFragment(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD), d);
+    let net = load_net(patch_index);
+    var exact = exact_patch_point(net, o, d, in.surface.xy, TEAPOT_OUTWARD);
+    if !exact.hit {
+        exact.point.normal = patch_point(net, clamp(in.surface.xy, vec2<f32>(0.0), vec2<f32>(1.0)), TEAPOT_OUTWARD).normal;
+    }
+    return TeapotFragment(exact, d);
 }
 
-// What a teapot fragment shows: the exact point, or the interpolated one where the solve failed.
+// What a teapot fragment shows: the exact point, or where the solve failed the chord point
+// with the patch normal at the interpolated (u, v) (ExactSurface::point).
 fn teapot_colour(in: FragmentIn, exact: SurfaceHit) -> vec4<f32> {
-    var point = SurfacePoint(in.world_position, in.world_normal);
-    if exact.hit {
-        point = to_world_point(exact.point);
-    }
-    return vec4<f32>(fragment_colour(u_object.material, point.position, point.normal), 1.0);
+    let point = to_world_point(exact.point);
+    let position = select(in.world_position, point.position, exact.hit);
+    return vec4<f32>(fragment_colour(u_object.material, position, point.normal), 1.0);
 }
 
 // The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
@@ -214,60 +219,49 @@ fn fs_vertex_lit(in: ColorIn) -> @location(0) vec4<f32> {
 // mesh's edges were solved several times over. The surface buffer, read by the colour pass:
 @group(1) @binding(0) var t_surface: texture_2d<u32>;
 
-// A unit vector folded onto the octahedron |x| + |y| + |z| = 1 and flattened to [−1, 1]².
-fn octahedral(n: vec3<f32>) -> vec2<f32> {
-    let p = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
-    if n.z >= 0.0 {
-        return p;
-    }
-    return (1.0 - abs(p.yx)) * select(vec2<f32>(-1.0), vec2<f32>(1.0), p >= vec2<f32>(0.0));
-}
+// How the surface buffer's y packs the object's key (7 bits: at most 64 objects), the patch
+// (5 bits: the teapot's 32) and the depth (20 bits; the colour pass's point comes back from
+// it, and only a failed solve shades that point: the solve's (u, v) do not depend on where
+// along the view ray it starts).
+const KEY_SHIFT: u32 = 25u;
+const PATCH_SHIFT: u32 = 20u;
+const PATCH_MASK: u32 = 31u;
+const DEPTH_MASK: u32 = 1048575u;
 
-// The unit vector `octahedral` flattened to e.
-fn from_octahedral(e: vec2<f32>) -> vec3<f32> {
-    let z = 1.0 - abs(e.x) - abs(e.y);
-    let fold = max(-z, 0.0);
-    let xy = e - fold * select(vec2<f32>(-1.0), vec2<f32>(1.0), e >= vec2<f32>(0.0));
-    return normalize(vec3<f32>(xy, z));
-}
-
-// What the colour pass needs of a teapot fragment: x the seed (u, v) in 16-bit fractions,
-// y the interpolated normal (the fallback's; octahedral, 16 bits a coordinate), z the
-// object's key × 256 + the patch, w the depth (the point comes back from it).
-fn surface_seed(in: SurfaceIn) -> vec4<u32> {
-    let patch_index = u32(max(round(in.surface.z), 0.0));
-    let n = safe_normalize(in.world_normal);
-    let normal = pack2x16snorm(select(vec2<f32>(0.0), octahedral(n.xyz), n.w != 0.0));
-    return vec4<u32>(pack2x16unorm(in.surface.xy), normal, (u_object.key.x << 8u) | patch_index, bitcast<u32>(in.clip.z));
+// What the colour pass needs of a teapot fragment: x the seed (u, v) in 16-bit fractions, y the
+// object's key, the patch and the depth (KEY_SHIFT).
+fn surface_seed(in: SurfaceIn) -> vec2<u32> {
+    let patch_index = min(u32(max(round(in.surface.z), 0.0)), PATCH_MASK);
+    let depth = u32(round(clamp(in.clip.z, 0.0, 1.0) * f32(DEPTH_MASK)));
+    return vec2<u32>(pack2x16unorm(in.surface.xy), (u_object.key.x << KEY_SHIFT) | (patch_index << PATCH_SHIFT) | depth);
 }
 
 // What the surface pass interpolates: no world point (the colour pass has it from the depth).
 struct SurfaceIn {
     @builtin(position) clip: vec4<f32>,
-    @location(1) world_normal: vec3<f32>,
     @location(2) surface: vec3<f32>,
 }
 
 @vertex
 fn vs_surface(vertex: VertexIn) -> SurfaceIn {
     let lit = to_world(vertex);
-    return SurfaceIn(lit.clip, lit.world_normal, lit.surface);
+    return SurfaceIn(lit.clip, lit.surface);
 }
 
 @fragment
-fn fs_surface_seed(in: SurfaceIn) -> @location(0) vec4<u32> {
+fn fs_surface_seed(in: SurfaceIn) -> @location(0) vec2<u32> {
     return surface_seed(in);
 }
 
 // The join triangles' surface pass: as fs_fragment_exact_join, a fragment with the body in
 // front of its point is discarded, so the patches decide which is nearer.
 @fragment
-fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec4<u32> {
+fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec2<u32> {
     let fragment = teapot_fragment(in);
     if fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0 {
         discard;
     }
-    return surface_seed(SurfaceIn(in.clip, in.world_normal, in.surface));
+    return surface_seed(SurfaceIn(in.clip, in.surface));
 }
 
 // The colour pass's triangle over the whole image at the far plane: its depth test (greater)
@@ -283,15 +277,15 @@ fn vs_resolve(@builtin(vertex_index) k: u32) -> @builtin(position) vec4<f32> {
 @fragment
 fn fs_resolve_teapot(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
     let seed = textureLoad(t_surface, vec2<i32>(pixel.xy), 0);
-    if (seed.z >> 8u) != u_object.key.x {
+    if (seed.y >> KEY_SHIFT) != u_object.key.x {
         discard;
     }
     let ndc = vec2<f32>(2.0 * pixel.x / u_frame.viewport.x - 1.0, 1.0 - 2.0 * pixel.y / u_frame.viewport.y);
-    let world = u_frame.world_from_clip * vec4<f32>(ndc, bitcast<f32>(seed.w), 1.0);
+    let depth = f32(seed.y & DEPTH_MASK) / f32(DEPTH_MASK);
+    let world = u_frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
     var in: FragmentIn;
     in.clip = pixel;
     in.world_position = world.xyz / world.w;
-    in.world_normal = from_octahedral(unpack2x16snorm(seed.y));
-    in.surface = vec3<f32>(unpack2x16unorm(seed.x), f32(seed.z & 255u));
+    in.surface = vec3<f32>(unpack2x16unorm(seed.x), f32((seed.y >> PATCH_SHIFT) & PATCH_MASK));
     return teapot_colour(in, teapot_fragment(in).exact);
 }

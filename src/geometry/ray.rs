@@ -155,7 +155,7 @@ pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 /// [`FRAGMENT_NEWTON_SETTLED`]: each step costs an evaluation of the patch), and the patch normal there (limit normal at collapsed edges, `outward`
 /// = +1 or −1 for the data's orientation), both from the Bernstein sums. `None` where the solve
 /// leaves the patch, does not converge or meets a singular Jacobian: the renderers then shade
-/// the interpolated point and normal (never a NaN, never a hole).
+/// the chord point with the patch normal at `seed` (never a NaN, never a hole).
 #[must_use]
 pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> Option<SurfacePoint> {
     let last = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_SETTLED)?;

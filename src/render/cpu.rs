@@ -389,7 +389,7 @@ impl Band<'_> {
                     let normal = pixel.interpolate(|s| s.normal);
                     let shaded = match &exact {
                         Some(surface) => {
-                            surface.point(shading.view, chord, pixel.interpolate(|s| s.surface), normal, t.on_join)
+                            surface.point(shading.view, chord, pixel.interpolate(|s| s.surface), t.on_join)
                         }
                         None => Some((chord, normal)),
                     };

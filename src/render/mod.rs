@@ -24,8 +24,9 @@ pub use view::View;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::{
-    Mesh, NormalMethod, TEAPOT_OUTWARD, body_point_in_front, cap_sees_sphere, exact_patch_point, join_indices, plane,
-    silhouette_cap, silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline, teapot_patches,
+    Mesh, NormalMethod, TEAPOT_OUTWARD, body_point_in_front, cap_sees_sphere, exact_patch_point, join_indices,
+    patch_point, plane, silhouette_cap, silhouette_cap_point, sphere, sphere_fragment_point, teapot, teapot_outline,
+    teapot_patches,
 };
 use crate::scene::{Scene, Shape};
 use crate::shading::Material;
@@ -213,12 +214,13 @@ impl ExactSurface {
     /// The world point and normal to shade where the view ray through the mesh point `chord`
     /// (world space) meets the surface: the sphere by ray/sphere, the teapot's patch refined
     /// from the interpolated (u, v, patch) `surface`, or where that solve fails the chord point
-    /// and the interpolated `normal`; `None` where the fragment is hidden, a point of a join
+    /// with the patch normal at the interpolated (u, v) (so no renderer needs the interpolated
+    /// normal: the GPU's deferred teapot does not keep it); `None` where the fragment is hidden, a point of a join
     /// triangle (`on_join`: in [`DrawObject::join`], the only ones the GPU tests) with the body
     /// in front of it. See [`sphere_fragment_point`], [`exact_patch_point`] and
     /// [`body_point_in_front`].
     #[must_use]
-    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3, normal: Vec3, on_join: bool) -> Option<(Vec3, Vec3)> {
+    pub fn point(&self, view: &View, chord: Vec3, surface: Vec3, on_join: bool) -> Option<(Vec3, Vec3)> {
         let o = self.object_from_world.transform_point3(chord);
         let d = self.object_from_world.transform_vector3(view.ray_direction(chord));
         let point = match self.shape {
@@ -226,10 +228,14 @@ impl ExactSurface {
             Shape::Teapot => {
                 let patches = teapot_patches();
                 let index = (surface.z.round().max(0.0) as usize).min(patches.len() - 1);
-                match exact_patch_point(&patches[index], o, d, Vec2::new(surface.x, surface.y), TEAPOT_OUTWARD) {
+                let seed = Vec2::new(surface.x, surface.y);
+                match exact_patch_point(&patches[index], o, d, seed, TEAPOT_OUTWARD) {
                     Some(point) if on_join && body_point_in_front(point.position, d).is_some() => return None,
                     Some(point) => point,
-                    None => return Some((chord, normal)),
+                    None => {
+                        let at_seed = patch_point(&patches[index], seed.clamp(Vec2::ZERO, Vec2::ONE), TEAPOT_OUTWARD);
+                        return Some((chord, self.normal_matrix * at_seed.normal));
+                    }
                 }
             }
             Shape::Plane => crate::geometry::SurfacePoint {

@@ -69,7 +69,7 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
     hits.sort_by(|a, b| a.distance.total_cmp(&b.distance));
     hits.into_iter().find_map(|hit| {
         let (position, normal) = match ExactSurface::of(scene, hit.object) {
-            Some(exact) => exact.point(view, hit.chord, hit.surface, hit.normal, hit.on_join)?,
+            Some(exact) => exact.point(view, hit.chord, hit.surface, hit.on_join)?,
             None => (hit.chord, hit.normal),
         };
         Some((hit.object, position, normal))

@@ -34,8 +34,9 @@ pub const EVAL_WGSL: &str = include_str!("../../../shaders/eval.wgsl");
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Format of the surface buffer the deferred exact teapot's surface pass writes (`surface_seed`
-/// in mesh.wgsl: seed, fallback normal, key and patch, depth).
-pub const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+/// in mesh.wgsl: the seed; the key, the patch and the depth). 8 bytes a pixel: with 16 (the
+/// interpolated normal kept for the fallback, the depth in full) the plate took 15–20 % longer.
+pub const SURFACE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Uint;
 
 /// The mesh shader module's source: the lighting and surface functions, then the pipeline.
 #[must_use]
