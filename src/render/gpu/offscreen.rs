@@ -188,8 +188,8 @@ impl Offscreen {
                     resolve_target: None,
                     ops: wgpu::Operations {
                         // Not cleared: the colour pass reads only where the surface pass drew
-                        // (its depth test), so a clear of 16 bytes a pixel bought nothing
-                        // (12 % of the plate's frame).
+                        // (its depth test), so a clear bought nothing (12 % of the plate's
+                        // frame when the buffer held 16 bytes a pixel).
                         load: wgpu::LoadOp::Load,
                         store: wgpu::StoreOp::Store,
                     },
