@@ -183,13 +183,18 @@ fn fs_fragment_exact(in: FragmentIn) -> @location(0) vec4<f32> {
     return teapot_colour(in, teapot_fragment(in).exact);
 }
 
+// Whether the body lies in front of a join fragment's exact point (body_point_in_front).
+fn hidden_by_body(fragment: TeapotFragment) -> bool {
+    return fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0;
+}
+
 // The triangles of the handle and the spout's root near the body (join_indices in
 // teapot.rs), drawn apart so that no other fragment pays for it: as fs_fragment_exact, but a fragment with the body in front of its point is
 // discarded, so the patches decide which is nearer where they meet the body, not the chords.
 @fragment
 fn fs_fragment_exact_join(in: FragmentIn) -> @location(0) vec4<f32> {
     let fragment = teapot_fragment(in);
-    if fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0 {
+    if hidden_by_body(fragment) {
         discard;
     }
     return teapot_colour(in, fragment.exact);
@@ -257,8 +262,7 @@ fn fs_surface_seed(in: SurfaceIn) -> @location(0) vec2<u32> {
 // front of its point is discarded, so the patches decide which is nearer.
 @fragment
 fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec2<u32> {
-    let fragment = teapot_fragment(in);
-    if fragment.exact.hit && body_point_in_front(fragment.exact.point.position, fragment.d).w != 0.0 {
+    if hidden_by_body(teapot_fragment(in)) {
         discard;
     }
     return surface_seed(SurfaceIn(in.clip, in.surface));

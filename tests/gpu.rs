@@ -136,6 +136,23 @@ fn gpu_layout_matches_wgsl() {
     for (name, rust) in constants {
         assert_eq!(wgsl_constant(&module, name), rust, "{name}");
     }
+    // The deferred teapot's surface buffer packs key, patch and depth into one word: every
+    // object's key (index + 1) and every patch must fit, and the fields must not overlap.
+    let [key_shift, patch_shift, patch_mask, depth_mask] =
+        ["KEY_SHIFT", "PATCH_SHIFT", "PATCH_MASK", "DEPTH_MASK"].map(|n| wgsl_constant(&module, n) as u64);
+    assert!(
+        (shading_explorer::scene::MAX_OBJECTS as u64) < 1 << (32 - key_shift),
+        "keys overflow"
+    );
+    assert!(
+        shading_explorer::geometry::TEAPOT_PATCH_COUNT as u64 <= patch_mask + 1,
+        "patches overflow"
+    );
+    assert!(
+        patch_shift + (patch_mask + 1).ilog2() as u64 <= key_shift,
+        "patch bits reach the key"
+    );
+    assert_eq!(depth_mask, (1 << patch_shift) - 1, "depth bits reach the patch");
     let (light, material, frame, object): (GpuLight, GpuMaterial, GpuFrame, GpuObject) = bytemuck::Zeroable::zeroed();
     let flags = frame.flags;
     let cases: [RustLayout<'_>; 5] = [

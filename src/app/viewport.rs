@@ -182,11 +182,14 @@ impl Viewport {
     #[must_use]
     pub fn screen_position(&self, p: Vec3) -> Option<egui::Pos2> {
         let (rect, view) = (self.rect?, self.view.as_ref()?);
-        let clip = view.clip(p);
-        (clip.w > 0.0).then(|| {
-            let (x, y) = (clip.x / clip.w, clip.y / clip.w);
-            rect.min + egui::vec2(0.5 * (x + 1.0) * rect.width(), 0.5 * (1.0 - y) * rect.height())
-        })
+        let pixel = view.pixel(p)?;
+        Some(
+            rect.min
+                + egui::vec2(
+                    pixel.x / view.width as f32 * rect.width(),
+                    pixel.y / view.height as f32 * rect.height(),
+                ),
+        )
     }
 
     /// The last full-quality picture put on show, and the scene it shows.

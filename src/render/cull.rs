@@ -14,18 +14,18 @@ pub(super) fn shape_radius(shape: Shape) -> f32 {
     }
 }
 
+/// The eight corners of the box from `lo` to `hi`.
+#[must_use]
+pub fn box_corners(lo: Vec3, hi: Vec3) -> [Vec3; 8] {
+    std::array::from_fn(|k| Vec3::select(glam::BVec3::new(k & 1 == 0, k & 2 == 0, k & 4 == 0), lo, hi))
+}
+
 /// Whether a sphere of `radius` around `centre` can show in the view (a conservative test
 /// against the clip-space frustum of its bounding box corners).
 #[must_use]
 pub fn in_view(view: &View, centre: Vec3, radius: f32) -> bool {
-    let clips: [Vec4; 8] = std::array::from_fn(|k| {
-        let sign = Vec3::new(
-            if k & 1 == 0 { -1.0 } else { 1.0 },
-            if k & 2 == 0 { -1.0 } else { 1.0 },
-            if k & 4 == 0 { -1.0 } else { 1.0 },
-        );
-        view.clip(centre + radius * sign)
-    });
+    let clips: [Vec4; 8] =
+        box_corners(centre - Vec3::splat(radius), centre + Vec3::splat(radius)).map(|c| view.clip(c));
     let outside = |test: fn(&Vec4) -> bool| clips.iter().all(test);
     !(outside(|c| c.x > c.w)
         || outside(|c| c.x < -c.w)

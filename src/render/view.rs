@@ -112,6 +112,18 @@ impl View {
         self.clip_from_world * p.extend(1.0)
     }
 
+    /// Where the world point `p` lies in the image, in pixels (row 0 at the top, as
+    /// [`View::ray`] takes them); `None` behind the eye.
+    #[must_use]
+    pub fn pixel(&self, p: Vec3) -> Option<glam::Vec2> {
+        let clip = self.clip(p);
+        (clip.w > 0.0).then(|| {
+            let ndc = clip.truncate().truncate() / clip.w;
+            glam::Vec2::new(0.5 * (ndc.x + 1.0), 0.5 * (1.0 - ndc.y))
+                * glam::Vec2::new(self.width as f32, self.height as f32)
+        })
+    }
+
     /// Radius in pixels of a sphere of `radius` around `centre`.
     #[must_use]
     pub fn projected_radius(&self, centre: Vec3, radius: f32) -> f32 {

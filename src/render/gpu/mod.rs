@@ -319,19 +319,16 @@ pub struct MeshRenderer {
     patches: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
-    /// The mesh, the object index, the pipeline and the indices of each draw of the last
-    /// prepared frame's colour pass (after its resolves).
-    draws: Vec<(MeshKey, usize, Specialization, Range<u32>)>,
+    /// The draws of the last prepared frame's colour pass (after its resolves).
+    draws: Vec<Draw>,
     /// The same for its surface pass (the deferred exact teapots), and their colour pass's
     /// resolves, one per object.
-    surface_draws: Vec<(MeshKey, usize, Specialization, Range<u32>)>,
+    surface_draws: Vec<Draw>,
     resolves: Vec<Resolve>,
     /// The surface buffer's binding (group 1) and the layout of the pipelines that read it.
     surface_layout: wgpu::BindGroupLayout,
     resolve_pipeline_layout: wgpu::PipelineLayout,
     surface_binding: Option<wgpu::BindGroup>,
-    /// The last prepared frame's size in pixels (the scissor the resolves leave behind).
-    viewport: [u32; 2],
     scratch_lights: Vec<GpuLight>,
     scratch_objects: Vec<GpuObject>,
     /// Each object's tessellation level in the last prepared frame.
@@ -426,7 +423,6 @@ impl MeshRenderer {
             surface_layout,
             resolve_pipeline_layout,
             surface_binding: None,
-            viewport: [0, 0],
             scratch_lights: Vec::new(),
             scratch_objects: Vec::new(),
             scratch_levels: Vec::new(),
@@ -517,7 +513,6 @@ impl MeshRenderer {
         self.draws.clear();
         self.surface_draws.clear();
         self.resolves.clear();
-        self.viewport = [view.width, view.height];
         self.triangles = 0;
         let lighting = LightingSpecialization::of(scene);
         for (index, object) in scene.objects.iter().enumerate() {
@@ -646,14 +641,14 @@ impl MeshRenderer {
                 pass.draw(0..3, 0..1);
             }
         }
-        if !self.resolves.is_empty() {
-            let [width, height] = self.viewport;
-            pass.set_scissor_rect(0, 0, width, height);
+        if let (Some(frame), false) = (self.frame_contents, self.resolves.is_empty()) {
+            let [width, height, ..] = frame.viewport;
+            pass.set_scissor_rect(0, 0, width as u32, height as u32);
         }
         self.paint_draws(pass, &self.draws);
     }
 
-    fn paint_draws(&self, pass: &mut wgpu::RenderPass<'_>, draws: &[(MeshKey, usize, Specialization, Range<u32>)]) {
+    fn paint_draws(&self, pass: &mut wgpu::RenderPass<'_>, draws: &[Draw]) {
         // One draw per object, its transform and material bound by a dynamic offset; objects
         // that share a mesh or a pipeline share it, bound again only when it changes.
         let mut bound: Option<&MeshKey> = None;
@@ -714,6 +709,9 @@ impl Surface {
     }
 }
 
+/// One draw: its mesh, the object index, the pipeline and the range of indices.
+type Draw = (MeshKey, usize, Specialization, Range<u32>);
+
 /// A deferred teapot's colour pass draw: its object, pipeline and scissor rectangle (x, y,
 /// width, height in pixels, around its box's projection, [`object_scissor`]).
 struct Resolve {
@@ -743,14 +741,10 @@ fn object_scissor(scene: &Scene, index: usize, view: &View) -> [u32; 4] {
     let [lo_box, hi_box] = teapot_box();
     let size = glam::Vec2::new(view.width as f32, view.height as f32);
     let (mut lo, mut hi) = (glam::Vec2::splat(f32::INFINITY), glam::Vec2::splat(f32::NEG_INFINITY));
-    for k in 0..8 {
-        let corner = glam::Vec3::select(glam::BVec3::new(k & 1 == 0, k & 2 == 0, k & 4 == 0), lo_box, hi_box);
-        let clip = view.clip(world_from_object.transform_point3(corner));
-        if clip.w <= 0.0 {
+    for corner in crate::render::cull::box_corners(lo_box, hi_box) {
+        let Some(pixel) = view.pixel(world_from_object.transform_point3(corner)) else {
             return [0, 0, view.width, view.height];
-        }
-        let ndc = clip.truncate().truncate() / clip.w;
-        let pixel = glam::Vec2::new(0.5 * (ndc.x + 1.0), 0.5 * (1.0 - ndc.y)) * size;
+        };
         lo = lo.min(pixel);
         hi = hi.max(pixel);
     }
