@@ -47,9 +47,11 @@ struct SurfacePoint {
 
 // Below this ratio |∂p/∂u × ∂p/∂v| / max(|∂p/∂u|, |∂p/∂v|)², the cross product counts as zero.
 const DEGENERATE_RATIO: f32 = 1.0e-5;
-// Newton steps a fragment spends on the ray/patch equation, and the residual that counts as
-// converged (FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE in ray.rs).
-const FRAGMENT_NEWTON_STEPS: u32 = 2u;
+// The residual that counts as a fragment's solve converged (FRAGMENT_NEWTON_TOLERANCE in
+// ray.rs), and the Newton steps it takes: the most, FRAGMENT_NEWTON_STEPS, by default; one
+// where its seed lies within half a pixel of the surface (teapot_newton_steps: the mesh
+// pipelines set it per object).
+override FRAGMENT_NEWTON_STEPS: u32 = 2u;
 const FRAGMENT_NEWTON_TOLERANCE: f32 = 1.0e-3;
 // The residual at which a fragment's solve stops before its last step (FRAGMENT_NEWTON_SETTLED).
 const FRAGMENT_NEWTON_SETTLED: f32 = 3.0e-5;
@@ -160,8 +162,8 @@ fn point_from(d: SurfaceDerivatives, uv: vec2<f32>, outward: f32) -> SurfacePoin
     return SurfacePoint(d.p, select(vec3<f32>(0.0, 1.0, 0.0), outward * n.xyz, n.w != 0.0));
 }
 
-// The last iterate of ray_patch: the derivatives there, its (u, v) and t; found = false where
-// the Jacobian was singular (PatchIterate in ray.rs).
+// An iterate of the ray/patch solve: the derivatives there, its (u, v) and t; found = false
+// where the Jacobian was singular (PatchIterate in ray.rs).
 struct PatchIterate {
     at: SurfaceDerivatives,
     uv: vec2<f32>,
@@ -172,30 +174,6 @@ struct PatchIterate {
 // |p(u, v) − (o + t d)|: how far the iterate lies from the ray (PatchIterate::residual).
 fn residual(last: PatchIterate, o: vec3<f32>, d: vec3<f32>) -> f32 {
     return length(last.at.p - (o + last.t * d));
-}
-
-// Up to `steps` Newton steps on p(u, v) − (o + t d) = 0 from (start, t = 0), parameters
-// clamped to the patch, leaving after the first once the residual is below `settled` (0: every
-// step is taken); the last iterate evaluated once (ray_patch). Lavapipe leaves the loop once
-// every fragment of a block has settled.
-fn ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: vec2<f32>, steps: u32, settled: f32) -> PatchIterate {
-    var uv = clamp(start, vec2<f32>(0.0), vec2<f32>(1.0));
-    var t = 0.0;
-    var at = evaluate_partials(net, uv.x, uv.y);
-    for (var k = 0u; k < steps; k = k + 1u) {
-        let f = at.p - (o + t * d);
-        if k > 0u && length(f) < settled {
-            break;
-        }
-        let step = newton_step(at, d, f);
-        if step.w == 0.0 {
-            return PatchIterate(at, uv, t, false);
-        }
-        uv = clamp(uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
-        t = t + step.z;
-        at = evaluate_partials(net, uv.x, uv.y);
-    }
-    return PatchIterate(at, uv, t, true);
 }
 
 // One Newton step on p(u, v) − (o + t d) = 0 where the patch's derivatives are s and the
@@ -213,19 +191,58 @@ fn newton_step(s: SurfaceDerivatives, d: vec3<f32>, f: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(vec3<f32>(dot(r0, -f), dot(r1, -f), dot(r2, -f)) * (1.0 / det), 1.0);
 }
 
+// The solve's start: the patch at `seed` clamped to it, t = 0.
+fn start_iterate(net: ControlNet, seed: vec2<f32>) -> PatchIterate {
+    let uv = clamp(seed, vec2<f32>(0.0), vec2<f32>(1.0));
+    return PatchIterate(evaluate_partials(net, uv.x, uv.y), uv, 0.0, true);
+}
+
+// One Newton step from `last`, the parameters clamped to the patch: the next iterate,
+// evaluated. Where the Jacobian is singular the step is zero, so the iterate stays where it
+// was, with found = false.
+fn newton_iterate(net: ControlNet, o: vec3<f32>, d: vec3<f32>, last: PatchIterate) -> PatchIterate {
+    let step = newton_step(last.at, d, last.at.p - (o + last.t * d));
+    let uv = clamp(last.uv + step.xy, vec2<f32>(0.0), vec2<f32>(1.0));
+    return PatchIterate(evaluate_partials(net, uv.x, uv.y), uv, last.t + step.z, step.w != 0.0);
+}
+
+// Up to `steps` Newton steps on p(u, v) − (o + t d) = 0 from `start`, none more once the
+// residual is below `settled` (0: every step is taken) or the Jacobian was singular. Lavapipe
+// leaves the loop once every fragment of a block has stopped.
+fn newton_steps(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: PatchIterate, steps: u32, settled: f32) -> PatchIterate {
+    var last = start;
+    for (var k = 0u; k < steps; k = k + 1u) {
+        if !last.found || residual(last, o, d) < settled {
+            break;
+        }
+        last = newton_iterate(net, o, d, last);
+    }
+    return last;
+}
+
+// ray_patch with FRAGMENT_NEWTON_STEPS steps and FRAGMENT_NEWTON_SETTLED: the first step
+// written out and the rest looped over only where there are more. A loop, even one lavapipe
+// leaves at once, cost the plate's frame about 7 %.
+fn fragment_ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>) -> PatchIterate {
+    let first = newton_iterate(net, o, d, start_iterate(net, seed));
+    if FRAGMENT_NEWTON_STEPS == 1u {
+        return first;
+    }
+    return newton_steps(net, o, d, first, FRAGMENT_NEWTON_STEPS - 1u, FRAGMENT_NEWTON_SETTLED);
+}
+
 // A surface point, and whether the ray found it (a miss or a failed solve: hit = false).
 struct SurfaceHit {
     point: SurfacePoint,
     hit: bool,
 }
 
-// The patch point the view ray through chord point o (direction d, object space) hits, by up
-// to FRAGMENT_NEWTON_STEPS Newton steps from seed (after the first, none more once the
-// residual is below FRAGMENT_NEWTON_SETTLED), and its normal, both from the Bernstein sums;
-// hit = false where the solve fails (exact_patch_point). Nothing is evaluated for a fallback:
-// the caller shades the interpolated point there, so a fragment pays for no second surface.
+// The patch point the view ray through chord point o (direction d, object space) hits, by
+// fragment_ray_patch from seed, and its normal, both from the Bernstein sums; hit = false
+// where the solve fails (exact_patch_point). Nothing is evaluated for a fallback: the caller
+// shades the chord point there, so a fragment pays for no second surface.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
-    let last = ray_patch(net, o, d, seed, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_SETTLED);
+    let last = fragment_ray_patch(net, o, d, seed);
     let converged = last.found && residual(last, o, d) < FRAGMENT_NEWTON_TOLERANCE;
     return SurfaceHit(point_from(last.at, last.uv, outward), converged);
 }
@@ -271,7 +288,7 @@ fn body_seed(p: vec3<f32>) -> BodySeed {
 fn body_point_in_front(p: vec3<f32>, d: vec3<f32>) -> vec4<f32> {
     let seed = body_seed(p);
     let net = load_net(seed.index);
-    let last = ray_patch(net, p, d, seed.uv, JOIN_NEWTON_STEPS, 0.0);
+    let last = newton_steps(net, p, d, start_iterate(net, seed.uv), JOIN_NEWTON_STEPS, 0.0);
     let in_front = last.found && last.t < 0.0 && residual(last, p, d) < FRAGMENT_NEWTON_TOLERANCE;
     return vec4<f32>(last.at.p, select(0.0, 1.0, in_front));
 }

@@ -7,8 +7,9 @@ use glam::Vec3;
 use shading_explorer::analysis::chart::{LEVELS, Setup, configure, measure_scene, methods};
 use shading_explorer::analysis::compare::{Vary, cells, render_grid, with_value};
 use shading_explorer::analysis::{ground_truth, measure};
-use shading_explorer::geometry::NormalMethod;
+use shading_explorer::geometry::{FRAGMENT_NEWTON_STEPS, NormalMethod};
 use shading_explorer::render::cpu::{SphereMode, render};
+use shading_explorer::render::{View, teapot_newton_steps, tessellation_level};
 use shading_explorer::scene::{self, Scene, Tessellation};
 use shading_explorer::shading::Model;
 
@@ -214,6 +215,38 @@ fn auto_level_meets_its_error_bound_on_shipped_scenes() {
             );
         }
     }
+}
+
+#[test]
+fn exact_teapots_take_one_newton_step_only_on_fine_chords() {
+    // The plate at 1280x720 and teapot.toml at 256x256 are drawn at levels 9 and 11 (auto),
+    // the collapsed-points gallery scene at level 6, and at 64x48 its auto level is 5.
+    let steps = |name: &str, size: (u32, u32), tessellation: Option<Tessellation>| {
+        let mut scene = shipped(name);
+        if let Some(tessellation) = tessellation {
+            scene.objects[0].tessellation = tessellation;
+        }
+        let view = View::new(&scene, size.0, size.1);
+        teapot_newton_steps(tessellation_level(&scene, 0, &view))
+    };
+    assert_eq!(steps("redbook-teapots.toml", (1280, 720), None), 1);
+    assert_eq!(steps("teapot.toml", (256, 256), None), 1);
+    assert_eq!(
+        steps("teapot.toml", (256, 256), Some(Tessellation::Level(8))),
+        FRAGMENT_NEWTON_STEPS
+    );
+    assert_eq!(
+        steps("gallery/teapot-collapsed-points.toml", (64, 48), None),
+        FRAGMENT_NEWTON_STEPS
+    );
+    assert_eq!(
+        steps(
+            "gallery/teapot-collapsed-points.toml",
+            (64, 48),
+            Some(Tessellation::Auto)
+        ),
+        FRAGMENT_NEWTON_STEPS
+    );
 }
 
 #[test]

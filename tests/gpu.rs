@@ -97,12 +97,23 @@ type RustLayout<'a> = (&'a str, usize, Vec<(&'a str, usize, &'static str)>);
 
 /// The value of a module-scope WGSL constant, as f64.
 fn wgsl_constant(module: &naga::Module, name: &str) -> f64 {
-    let (_, constant) = module
+    let constant = module
         .constants
         .iter()
         .find(|(_, c)| c.name.as_deref() == Some(name))
+        .map(|(_, c)| c.init);
+    // An override (a pipeline may set it) is checked at its default.
+    let default = || {
+        module
+            .overrides
+            .iter()
+            .find(|(_, o)| o.name.as_deref() == Some(name))
+            .and_then(|(_, o)| o.init)
+    };
+    let init = constant
+        .or_else(default)
         .unwrap_or_else(|| panic!("WGSL constant {name}"));
-    match module.global_expressions[constant.init] {
+    match module.global_expressions[init] {
         naga::Expression::Literal(naga::Literal::F32(v)) => f64::from(v),
         naga::Expression::Literal(naga::Literal::U32(v)) => f64::from(v),
         ref other => panic!("{name} is {other:?}"),
@@ -556,9 +567,14 @@ fn exact_surface_shader_matches_geometry() {
     for (case, g) in cases.iter().zip(&gpu) {
         let cpu = match *case {
             ExactCase::Sphere { o, d } => exact_sphere_point(o, d),
-            ExactCase::Patch { patch, o, d, seed } => {
-                exact_patch_point(&teapot_patches()[patch], o, d, seed, TEAPOT_OUTWARD)
-            }
+            ExactCase::Patch { patch, o, d, seed } => exact_patch_point(
+                &teapot_patches()[patch],
+                o,
+                d,
+                seed,
+                TEAPOT_OUTWARD,
+                FRAGMENT_NEWTON_STEPS,
+            ),
             ExactCase::Cap { eye, q } => {
                 let p = silhouette_cap_point(q, eye);
                 Some(SurfacePoint { position: p, normal: p })

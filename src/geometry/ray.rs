@@ -136,13 +136,16 @@ pub fn sphere_fragment_point(o: Vec3, d: Vec3) -> SurfacePoint {
     })
 }
 
-/// The most Newton steps a fragment spends on the ray/patch equation.
+/// The most Newton steps a fragment spends on the ray/patch equation: the solve's steps where
+/// its seed lies on chords that sag more than half a pixel (a tessellation coarser than the
+/// outline rule's: `render::teapot_newton_steps` chooses).
 pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
 /// The residual (object units) at which a fragment's solve stops before its last step. The
 /// first is always taken: a seed that close lies beside the ray, not on it, and where the
 /// surface turns sharply its normal is not the hit's. One step from a seed on the auto level's
 /// chords (within half a pixel) mostly lands below it, with the normal the two-step solve's
-/// within 4 × 10⁻⁵ radians on average and 1.3 × 10⁻³ at worst (at the lid's rim).
+/// within 4 × 10⁻⁵ radians on average and 1.3 × 10⁻³ at worst (at the lid's rim): on such
+/// chords the renderers take that one step only.
 pub const FRAGMENT_NEWTON_SETTLED: f32 = 3e-5;
 /// Largest residual (object units, the teapot spans 2) at which a fragment's Newton solve
 /// counts as converged: it only tells a solve that found the surface from one that left the
@@ -150,15 +153,23 @@ pub const FRAGMENT_NEWTON_SETTLED: f32 = 3e-5;
 pub const FRAGMENT_NEWTON_TOLERANCE: f32 = 1e-3;
 
 /// The point of the patch that the view ray through the chord point `o` (direction `d`,
-/// object space) hits, by up to [`FRAGMENT_NEWTON_STEPS`] Newton steps from the interpolated
-/// parameters `seed` (after the first, none more once the residual is below
-/// [`FRAGMENT_NEWTON_SETTLED`]: each step costs an evaluation of the patch), and the patch normal there (limit normal at collapsed edges, `outward`
-/// = +1 or −1 for the data's orientation), both from the Bernstein sums. `None` where the solve
-/// leaves the patch, does not converge or meets a singular Jacobian: the renderers then shade
-/// the chord point with the patch normal at `seed` (never a NaN, never a hole).
+/// object space) hits, by up to `steps` Newton steps (1 or [`FRAGMENT_NEWTON_STEPS`]) from the
+/// interpolated parameters `seed` (after the first, none more once the residual is below
+/// [`FRAGMENT_NEWTON_SETTLED`]: each step costs an evaluation of the patch), and the patch
+/// normal there (limit normal at collapsed edges, `outward` = +1 or −1 for the data's
+/// orientation), both from the Bernstein sums. `None` where the solve leaves the patch, does
+/// not converge or meets a singular Jacobian: the renderers then shade the chord point with
+/// the patch normal at `seed` (never a NaN, never a hole).
 #[must_use]
-pub fn exact_patch_point(patch: &BicubicPatch, o: Vec3, d: Vec3, seed: Vec2, outward: f32) -> Option<SurfacePoint> {
-    let last = ray_patch(patch, o, d, seed, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_SETTLED)?;
+pub fn exact_patch_point(
+    patch: &BicubicPatch,
+    o: Vec3,
+    d: Vec3,
+    seed: Vec2,
+    outward: f32,
+    steps: u32,
+) -> Option<SurfacePoint> {
+    let last = ray_patch(patch, o, d, seed, steps, FRAGMENT_NEWTON_SETTLED)?;
     (last.residual(o, d) < FRAGMENT_NEWTON_TOLERANCE).then(|| point_from(&last.at, last.uv, outward))
 }
 

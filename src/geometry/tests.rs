@@ -276,13 +276,14 @@ fn exact_sphere_point_is_where_the_ray_enters() {
 
 #[test]
 fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
-    // Seeds on the level-9 mesh (the plate's auto level): most solves stop after one step, below
+    // Seeds on the level-9 mesh (the plate's auto level): most two-step solves stop after one, below
     // FRAGMENT_NEWTON_SETTLED; their points are the two-step solve's within twice that and
     // their normals within 2e-3 radians (measured 1.3e-3 at the lid's rim, where the surface
     // turns sharply; 3.6e-5 on average; with 1e-4 for the threshold, 7.4e-3 and 1.7e-4).
     let patches = teapot_patches();
     let mesh = teapot(9);
     let (mut settled, mut tried, mut worst_angle, mut total_angle) = (0, 0, 0.0f32, 0.0f32);
+    let (mut one_step_tried, mut one_step_worst, mut one_step_total) = (0, 0.0f32, 0.0f32);
     for t in mesh.indices.chunks_exact(3).step_by(5) {
         let corners = [0, 1, 2].map(|j| t[j] as usize);
         let chord = corners.iter().map(|&i| mesh.positions[i]).sum::<Vec3>() / 3.0;
@@ -292,7 +293,7 @@ fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
         let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
         let d = -(normal + 0.4 * normal.any_orthonormal_vector());
         let (Some(early), Some(two)) = (
-            exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD),
+            exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD, FRAGMENT_NEWTON_STEPS),
             ray_patch(patch, chord, d, seed, FRAGMENT_NEWTON_STEPS, 0.0),
         ) else {
             continue;
@@ -307,7 +308,22 @@ fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
         );
         worst_angle = worst_angle.max(early.normal.angle_between(full.normal));
         total_angle += early.normal.angle_between(full.normal);
+        if let Some(single) = exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD, 1) {
+            one_step_tried += 1;
+            let angle = single.normal.angle_between(full.normal);
+            one_step_worst = one_step_worst.max(angle);
+            one_step_total += angle;
+        }
     }
+    // One step alone (what the renderers take on such chords, render::teapot_newton_steps):
+    // measured 5.8e-4 rad on average and 0.057 at worst, at the lid's rim; every solve found
+    // the surface.
+    assert_eq!(one_step_tried, tried, "one step found the surface as often");
+    assert!(
+        one_step_worst < 0.1 && one_step_total / (one_step_tried as f32) < 1e-3,
+        "one step's normals apart by {one_step_worst} rad at most, {} on average",
+        one_step_total / one_step_tried as f32
+    );
     let mean_angle = total_angle / tried as f32;
     assert!(
         worst_angle < 2e-3 && mean_angle < 1e-4,
@@ -334,7 +350,14 @@ fn exact_patch_point_finds_the_hit_from_a_chord_seed() {
         // A view ray 30° off the normal, through the chord point.
         let tangent = normal.any_orthonormal_vector();
         let d = -(normal + 0.577 * tangent);
-        let Some(point) = exact_patch_point(patch, chord, d, glam::Vec2::new(seed.x, seed.y), TEAPOT_OUTWARD) else {
+        let Some(point) = exact_patch_point(
+            patch,
+            chord,
+            d,
+            glam::Vec2::new(seed.x, seed.y),
+            TEAPOT_OUTWARD,
+            FRAGMENT_NEWTON_STEPS,
+        ) else {
             continue;
         };
         assert!(

@@ -173,7 +173,9 @@ pub fn render(scene: &Scene, width: u32, height: u32, spheres: SphereMode) -> Fr
         view: &view,
         lighting: &lighting,
         materials: (0..scene.objects.len()).map(|i| scene.material(i)).collect(),
-        exact: (0..scene.objects.len()).map(|i| ExactSurface::of(scene, i)).collect(),
+        exact: (0..scene.objects.len())
+            .map(|i| ExactSurface::of(scene, i, &view))
+            .collect(),
         scene,
     };
     let background = to_rgba8(scene.background);

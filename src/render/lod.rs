@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::{View, object_in_view};
-use crate::geometry::{NormalMethod, teapot_chord_sag};
+use crate::geometry::{FRAGMENT_NEWTON_STEPS, NormalMethod, teapot_chord_sag};
 use crate::scene::{MAX_TESSELLATION, MIN_TESSELLATION, Scene, Shape, Tessellation};
 use crate::shading::Material;
 
@@ -75,6 +75,29 @@ pub fn tessellation_level(scene: &Scene, index: usize, view: &View) -> u32 {
         }
     };
     level.clamp(MIN_TESSELLATION, MAX_TESSELLATION) as u32
+}
+
+/// The coarsest level whose chords an exact teapot fragment refines with one Newton step: its
+/// largest chord sag is 0.0075 units (level 8's is 0.0095). From seeds on such chords one step
+/// finds the surface every time and lands within 0.06 rad of the two-step normal at worst (at
+/// the lid's rim, 6 × 10⁻⁴ on average; a geometry test holds it). On coarser chords it does
+/// not: with one step, `scenes/teapot.toml` at 256x256 measured 0.19 steps RMS at level 8
+/// against 0.056 with two, and the collapsed-points gallery scene at 64x48 (auto level 5) 8.4
+/// against 0.23. Pixels do not enter: how far one step lands depends on how far the seed lies
+/// from the hit in the teapot's own units, not on screen.
+pub const ONE_NEWTON_STEP_LEVEL: u32 = 9;
+
+/// Newton steps an exact teapot fragment takes from its interpolated seed on the outline mesh
+/// at `level`: one from [`ONE_NEWTON_STEP_LEVEL`] up (the plate's auto level at 1280x720),
+/// else [`FRAGMENT_NEWTON_STEPS`]. On the plate even a second step no fragment of a block
+/// took cost about 7 % of the frame on lavapipe (the loop around it).
+#[must_use]
+pub fn teapot_newton_steps(level: u32) -> u32 {
+    if level >= ONE_NEWTON_STEP_LEVEL {
+        1
+    } else {
+        FRAGMENT_NEWTON_STEPS
+    }
 }
 
 /// Level at which the teapot's chord sag was measured for [`teapot_outline_level`].

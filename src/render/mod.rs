@@ -14,7 +14,8 @@ mod view;
 
 pub use cull::{in_view, object_in_view};
 pub use lod::{
-    MAX_FRAME_TRIANGLES, auto_bands, check_frame_budget, teapot_level_sag, tessellation_level, triangle_estimate,
+    MAX_FRAME_TRIANGLES, auto_bands, check_frame_budget, teapot_level_sag, teapot_newton_steps, tessellation_level,
+    triangle_estimate,
 };
 pub use pick::pick;
 pub use quantize::to_rgba8;
@@ -56,7 +57,7 @@ pub fn silhouette_cap_eye(scene: &Scene, index: usize, view: &View) -> Option<Ve
     if scene.objects[index].shape != Shape::Sphere {
         return None;
     }
-    let eye = view.eye_in(ExactSurface::of(scene, index)?.object_from_world);
+    let eye = view.eye_in(ExactSurface::of(scene, index, view)?.object_from_world);
     cap_sees_sphere(eye).then_some(eye)
 }
 
@@ -76,7 +77,12 @@ pub fn place_cap(mut cap: Mesh, eye: Vec4) -> Mesh {
 /// finely as its own curvature asks), which has about 60 % of the uniform grid's triangles.
 #[must_use]
 pub fn outline_only(scene: &Scene, index: usize) -> bool {
-    scene.objects[index].shape == Shape::Teapot && ExactSurface::of(scene, index).is_some()
+    scene.objects[index].shape == Shape::Teapot && exact_normals(scene, index)
+}
+
+/// Whether object `index` is shaded per fragment on its exact surface ([`ExactSurface`]).
+fn exact_normals(scene: &Scene, index: usize) -> bool {
+    scene.objects[index].normals == NormalMethod::Exact && scene.shading.per_fragment()
 }
 
 /// A shape's mesh at `level` with the vertex normals of method `normals` (exact means the
@@ -192,21 +198,25 @@ pub struct ExactSurface {
     world_from_object: Mat4,
     object_from_world: Mat4,
     normal_matrix: Mat3,
+    /// The teapot's Newton steps per fragment ([`teapot_newton_steps`]).
+    newton_steps: u32,
 }
 
 impl ExactSurface {
-    /// The exact surface of object `index`, or `None` unless it is shaded per fragment with
-    /// exact normals (a plane's is its mesh: the chord point and the cross-product normal).
+    /// The exact surface of object `index` seen in `view`, or `None` unless it is shaded per
+    /// fragment with exact normals (a plane's is its mesh: the chord point and the
+    /// cross-product normal).
     #[must_use]
-    pub fn of(scene: &Scene, index: usize) -> Option<Self> {
+    pub fn of(scene: &Scene, index: usize, view: &View) -> Option<Self> {
         let object = &scene.objects[index];
-        (object.normals == NormalMethod::Exact && scene.shading.per_fragment()).then(|| {
+        exact_normals(scene, index).then(|| {
             let world_from_object = object.transform().world_from_object();
             Self {
                 shape: object.shape,
                 world_from_object,
                 object_from_world: world_from_object.inverse(),
                 normal_matrix: object.normal_matrix(),
+                newton_steps: teapot_newton_steps(tessellation_level(scene, index, view)),
             }
         })
     }
@@ -229,7 +239,7 @@ impl ExactSurface {
                 let patches = teapot_patches();
                 let index = (surface.z.round().max(0.0) as usize).min(patches.len() - 1);
                 let seed = Vec2::new(surface.x, surface.y);
-                match exact_patch_point(&patches[index], o, d, seed, TEAPOT_OUTWARD) {
+                match exact_patch_point(&patches[index], o, d, seed, TEAPOT_OUTWARD, self.newton_steps) {
                     Some(point) if on_join && body_point_in_front(point.position, d).is_some() => return None,
                     Some(point) => point,
                     None => {

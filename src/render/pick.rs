@@ -68,7 +68,7 @@ pub fn pick(scene: &Scene, view: &View, x: f32, y: f32) -> Option<(usize, Vec3, 
     // body, `ExactSurface::point`) gives way to the next hit, as it does on screen.
     hits.sort_by(|a, b| a.distance.total_cmp(&b.distance));
     hits.into_iter().find_map(|hit| {
-        let (position, normal) = match ExactSurface::of(scene, hit.object) {
+        let (position, normal) = match ExactSurface::of(scene, hit.object, view) {
             Some(exact) => exact.point(view, hit.chord, hit.surface, hit.on_join)?,
             None => (hit.chord, hit.normal),
         };

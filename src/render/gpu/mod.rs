@@ -15,9 +15,10 @@ use std::ops::Range;
 
 use wgpu::util::DeviceExt as _;
 
-use crate::geometry::{Mesh, NormalMethod, join_indices};
+use crate::geometry::{FRAGMENT_NEWTON_STEPS, Mesh, NormalMethod, join_indices};
 use crate::render::{
-    View, join_shift, object_in_view, object_mesh, outline_only, silhouette_cap_eye, tessellation_level,
+    View, join_shift, object_in_view, object_mesh, outline_only, silhouette_cap_eye, teapot_newton_steps,
+    tessellation_level,
 };
 use crate::scene::{Scene, ShadingFrequency, Shape};
 use layout::{GpuFlags, GpuFrame, GpuLight, GpuObject};
@@ -551,6 +552,11 @@ impl MeshRenderer {
                 lighting,
                 surface,
                 front_faces_only: object.shape.front_faces_only(),
+                newton_steps: if surface == Surface::ExactTeapot {
+                    teapot_newton_steps(level)
+                } else {
+                    FRAGMENT_NEWTON_STEPS
+                },
             };
             let (count, join) = (mesh.index_count, mesh.join.clone());
             let deferred = self.samples == 1 && surface == Surface::ExactTeapot;
@@ -836,6 +842,8 @@ struct Specialization {
     surface: Surface,
     /// Back faces culled ([`Shape::front_faces_only`]).
     front_faces_only: bool,
+    /// The exact teapot's Newton steps per fragment ([`teapot_newton_steps`]).
+    newton_steps: u32,
 }
 
 /// Builds the pipeline for `key`: with `layouts[0]`, or `layouts[1]` (the surface buffer's
@@ -871,6 +879,7 @@ fn build_pipeline(
     };
     let mut constants = key.lighting.constants().to_vec();
     constants.push(("NORMALS_VIEW", normals_view));
+    constants.push(("FRAGMENT_NEWTON_STEPS", f64::from(key.newton_steps)));
     let options = wgpu::PipelineCompilationOptions {
         constants: &constants,
         ..wgpu::PipelineCompilationOptions::default()
