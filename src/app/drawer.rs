@@ -57,7 +57,8 @@ pub struct Drawn {
 
 #[derive(Default)]
 struct Shared {
-    pending: Mutex<Option<Request>>,
+    /// The next request, and whether its picture is to be kept unseen ([`Drawer::warm`]).
+    pending: Mutex<Option<(Request, bool)>>,
     wake: Condvar,
     done: Mutex<Option<Drawn>>,
     drawing: AtomicBool,
@@ -88,7 +89,18 @@ impl Drawer {
 
     /// Asks for `request`, replacing one not yet begun.
     pub fn request(&self, request: Request) {
-        *self.shared.pending.lock().unwrap_or_else(PoisonError::into_inner) = Some(request);
+        self.ask(request, false);
+    }
+
+    /// Asks for a picture that is drawn and never handed over, to build the pipelines a later
+    /// request will need while the panel is idle; a request made before the thread takes it
+    /// replaces it, so it never holds up a picture that is wanted.
+    pub fn warm(&self, request: Request) {
+        self.ask(request, true);
+    }
+
+    fn ask(&self, request: Request, unseen: bool) {
+        *self.shared.pending.lock().unwrap_or_else(PoisonError::into_inner) = Some((request, unseen));
         self.shared.wake.notify_one();
     }
 
@@ -158,21 +170,25 @@ fn draw(
 fn draw_loop(shared: &Shared, context: &GpuContext, repaint: &egui::Context) {
     let mut offscreens: HashMap<u32, Offscreen> = HashMap::new();
     loop {
-        let request = {
+        let (request, unseen) = {
             let mut pending = shared.pending.lock().unwrap_or_else(PoisonError::into_inner);
             loop {
                 if shared.stop.load(Ordering::Acquire) {
                     return;
                 }
-                if let Some(request) = pending.take() {
+                if let Some(next) = pending.take() {
                     shared.drawing.store(true, Ordering::Release);
-                    break request;
+                    break next;
                 }
                 pending = shared.wake.wait(pending).unwrap_or_else(PoisonError::into_inner);
             }
         };
         let start = Instant::now();
         let (image, triangles, uploaded) = draw(&request, &mut offscreens, context);
+        if unseen {
+            shared.drawing.store(false, Ordering::Release);
+            continue;
+        }
         let [width, height] = request.size;
         let image = image
             .map(|image| egui::ColorImage::from_rgba_unmultiplied([width as usize, height as usize], image.as_raw()));
@@ -186,5 +202,55 @@ fn draw_loop(shared: &Shared, context: &GpuContext, repaint: &egui::Context) {
         *shared.done.lock().unwrap_or_else(PoisonError::into_inner) = Some(drawn);
         shared.drawing.store(false, Ordering::Release);
         repaint.request_repaint();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn draft(scene: &Arc<Scene>, sequence: u64) -> Request {
+        Request {
+            quality: Quality::Draft,
+            viewport: [64, 48],
+            sequence,
+            scene: Arc::clone(scene),
+            size: [32, 24],
+            samples: 1,
+            truth: false,
+        }
+    }
+
+    #[test]
+    fn a_warm_up_is_drawn_unseen_and_the_next_request_is_handed_over() {
+        let Some(context) = crate::render::gpu::or_skip(GpuContext::new()) else {
+            return;
+        };
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/teapot.toml");
+        let scene = Arc::new(crate::scene::load(&path).expect("the shipped scene loads"));
+        let drawer = Drawer::spawn("warm-up test", context, egui::Context::default());
+        let deadline = Instant::now() + std::time::Duration::from_secs(60);
+        let idle = || {
+            while drawer.busy() {
+                assert!(Instant::now() < deadline, "the drawer never went idle");
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+        };
+        // A warm-up handed over would keep the drawer busy until taken.
+        drawer.warm(draft(&scene, 1));
+        idle();
+        assert!(drawer.take().is_none(), "the warm-up was handed over");
+        drawer.request(draft(&scene, 2));
+        let drawn = loop {
+            if let Some(drawn) = drawer.take() {
+                break drawn;
+            }
+            assert!(Instant::now() < deadline, "no picture within a minute");
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        };
+        assert_eq!(drawn.request.sequence, 2, "the picture handed over is the request's");
+        assert!(drawn.image.is_ok());
+        idle();
+        assert!(drawer.take().is_none(), "nothing else was handed over");
     }
 }

@@ -80,6 +80,8 @@ pub struct Viewport {
     /// scale or whether MSAA was on.
     asked_draft: Option<(Arc<Scene>, [u32; 2], f32)>,
     asked_full: Option<(Arc<Scene>, [u32; 2], bool)>,
+    /// Whether the draft thread has drawn, unseen, the smallest draft ([`Drawer::warm`]).
+    warmed: bool,
     sequence: u64,
     /// When the scene or the size last changed.
     changed_at: Instant,
@@ -140,6 +142,7 @@ impl Viewport {
             shown: None,
             asked_draft: None,
             asked_full: None,
+            warmed: false,
             sequence: 0,
             changed_at: Instant::now(),
             last_seen: None,
@@ -467,9 +470,30 @@ impl Viewport {
             });
             self.asked_full = Some((Arc::clone(scene), size, self.msaa));
         }
+        if full_shown && !self.warmed {
+            self.warm_drafts(scene, size);
+        }
         if !still {
             ctx.request_repaint_after(SETTLE.saturating_sub(now - self.changed_at) + Duration::from_millis(5));
         }
+    }
+
+    /// Once the first full frame is on show, has the draft thread draw the smallest draft
+    /// unseen, so that the pipelines small drafts need are built before the first drag: an
+    /// exact teapot takes one Newton step on meshes from level 9 up and two below, each a
+    /// pipeline of its own (`render::teapot_newton_steps`), and building the other at the
+    /// plate's first drag showed its first draft 0.4–0.5 s late (an empty Mesa shader cache).
+    fn warm_drafts(&mut self, scene: &Arc<Scene>, size: [u32; 2]) {
+        self.warmed = true;
+        self.draft.warm(Request {
+            quality: Quality::Draft,
+            viewport: size,
+            sequence: self.sequence,
+            scene: Arc::clone(scene),
+            size: size.map(|side| ((side as f32 * MIN_DRAFT_SCALE).round() as u32).max(1)),
+            samples: 1,
+            truth: false,
+        });
     }
 
     /// Puts a finished picture on show unless a newer one, or the full picture of the same
