@@ -48,9 +48,8 @@ struct SurfacePoint {
 // Below this ratio |∂p/∂u × ∂p/∂v| / max(|∂p/∂u|, |∂p/∂v|)², the cross product counts as zero.
 const DEGENERATE_RATIO: f32 = 1.0e-5;
 // The residual that counts as a fragment's solve converged (FRAGMENT_NEWTON_TOLERANCE in
-// ray.rs), and the Newton steps it takes: the most, FRAGMENT_NEWTON_STEPS, by default; one
-// where its seed lies within half a pixel of the surface (teapot_newton_steps: the mesh
-// pipelines set it per object).
+// ray.rs), and the Newton steps it takes: the most, FRAGMENT_NEWTON_STEPS, by default; one on
+// meshes from level 9 up (teapot_newton_steps: the mesh pipelines set it per object).
 override FRAGMENT_NEWTON_STEPS: u32 = 2u;
 const FRAGMENT_NEWTON_TOLERANCE: f32 = 1.0e-3;
 // The residual at which a fragment's solve stops before its last step (FRAGMENT_NEWTON_SETTLED).

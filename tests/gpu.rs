@@ -503,11 +503,11 @@ fn exact_cases(rng: &mut Rng) -> Vec<ExactCase> {
     cases
 }
 
-/// Whether f32 rounding may carry the GPU's answer away from the Rust one: a patch solve that
-/// ends within a factor of 2 of the convergence tolerance (falling back to the seed or not), a
+/// Whether f32 rounding may carry the GPU's answer away from the Rust one: a patch solve of
+/// `steps` that ends within a factor of 2 of the convergence tolerance (falling back or not), a
 /// ray within 0.2 of tangent to the patch at the seed (the Jacobian is ill-conditioned there:
 /// the outline), or a ray that passes within 1e-4 of the sphere's outline (hit or miss).
-fn borderline(case: &ExactCase) -> bool {
+fn borderline(case: &ExactCase, steps: u32) -> bool {
     let (patch, o, d, seed) = match *case {
         ExactCase::Sphere { o, d } => {
             let closest = (o - o.dot(d) / d.length_squared().max(1e-30) * d).length();
@@ -524,13 +524,11 @@ fn borderline(case: &ExactCase) -> bool {
     // The residual after each step: near the settling threshold before the last step, one side
     // may stop where the other steps on; near the tolerance after the last, one may fall back
     // where the other does not.
-    let near = |steps: u32, limit: f32| {
-        ray_patch(patch, o, d, seed, steps, 0.0)
+    let near = |taken: u32, limit: f32| {
+        ray_patch(patch, o, d, seed, taken, 0.0)
             .is_some_and(|last| (0.5 * limit..2.0 * limit).contains(&last.residual(o, d)))
     };
-    grazing
-        || (1..FRAGMENT_NEWTON_STEPS).any(|steps| near(steps, FRAGMENT_NEWTON_SETTLED))
-        || near(FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE)
+    grazing || (1..steps).any(|taken| near(taken, FRAGMENT_NEWTON_SETTLED)) || near(steps, FRAGMENT_NEWTON_TOLERANCE)
 }
 
 /// [`borderline`] for the body in front of `p`: a solve that ends within a factor of 2 of the
@@ -559,22 +557,26 @@ const CAP_TOLERANCE: f32 = 1e-5;
 #[test]
 fn exact_surface_shader_matches_geometry() {
     let Some(context) = gpu(GpuContext::new) else { return };
-    let evaluator = Evaluator::new(&context);
+    // Both step counts the mesh pipelines set (render::teapot_newton_steps).
+    for steps in [1, FRAGMENT_NEWTON_STEPS] {
+        exact_surface_matches_geometry(&context, steps);
+    }
+}
+
+/// The exact-surface shader against `geometry` on random cases, the fragment solve taking
+/// `steps` Newton steps.
+fn exact_surface_matches_geometry(context: &GpuContext, steps: u32) {
+    let evaluator = Evaluator::with_newton_steps(context, steps);
     let cases = exact_cases(&mut Rng(0x0dd_ba11_5eed_cafe));
-    let gpu = evaluator.exact_points(&context, &cases).expect("GPU evaluation");
+    let gpu = evaluator.exact_points(context, &cases).expect("GPU evaluation");
     let (mut worst, mut worst_normal, mut worst_cap, mut skipped) = (0.0f32, 0.0f32, 0.0f32, 0);
     let mut body_in_front = [0; 2];
     for (case, g) in cases.iter().zip(&gpu) {
         let cpu = match *case {
             ExactCase::Sphere { o, d } => exact_sphere_point(o, d),
-            ExactCase::Patch { patch, o, d, seed } => exact_patch_point(
-                &teapot_patches()[patch],
-                o,
-                d,
-                seed,
-                TEAPOT_OUTWARD,
-                FRAGMENT_NEWTON_STEPS,
-            ),
+            ExactCase::Patch { patch, o, d, seed } => {
+                exact_patch_point(&teapot_patches()[patch], o, d, seed, TEAPOT_OUTWARD, steps)
+            }
             ExactCase::Cap { eye, q } => {
                 let p = silhouette_cap_point(q, eye);
                 Some(SurfacePoint { position: p, normal: p })
@@ -596,7 +598,7 @@ fn exact_surface_shader_matches_geometry() {
                 g.normal
             );
         }
-        if borderline(case) {
+        if borderline(case, steps) {
             skipped += 1;
             continue;
         }
@@ -643,7 +645,7 @@ fn exact_surface_shader_matches_geometry() {
         "body behind {behind}, in front {in_front}: both must be tried"
     );
     eprintln!(
-        "{} cases ({skipped} borderline; the body behind {behind}, in front {in_front}): worst point difference {worst:e}, normal {worst_normal:e}, cap vertex {worst_cap:e}",
+        "{steps} step(s), {} cases ({skipped} borderline; the body behind {behind}, in front {in_front}): worst point difference {worst:e}, normal {worst_normal:e}, cap vertex {worst_cap:e}",
         cases.len()
     );
 }

@@ -137,15 +137,14 @@ pub fn sphere_fragment_point(o: Vec3, d: Vec3) -> SurfacePoint {
 }
 
 /// The most Newton steps a fragment spends on the ray/patch equation: the solve's steps where
-/// its seed lies on chords that sag more than half a pixel (a tessellation coarser than the
-/// outline rule's: `render::teapot_newton_steps` chooses).
+/// its seed lies on chords coarser than level 9's (`render::teapot_newton_steps` chooses).
 pub const FRAGMENT_NEWTON_STEPS: u32 = 2;
 /// The residual (object units) at which a fragment's solve stops before its last step. The
 /// first is always taken: a seed that close lies beside the ray, not on it, and where the
-/// surface turns sharply its normal is not the hit's. One step from a seed on the auto level's
-/// chords (within half a pixel) mostly lands below it, with the normal the two-step solve's
-/// within 4 × 10⁻⁵ radians on average and 1.3 × 10⁻³ at worst (at the lid's rim): on such
-/// chords the renderers take that one step only.
+/// surface turns sharply its normal is not the hit's. One step from a seed on level 9's chords
+/// mostly lands below it, with the normal the two-step solve's within 4 × 10⁻⁵ radians on
+/// average and 1.3 × 10⁻³ at worst (at the lid's rim); from level 9 up the renderers take that
+/// one step only.
 pub const FRAGMENT_NEWTON_SETTLED: f32 = 3e-5;
 /// Largest residual (object units, the teapot spans 2) at which a fragment's Newton solve
 /// counts as converged: it only tells a solve that found the surface from one that left the

@@ -73,6 +73,14 @@ impl Evaluator {
         Self::build(context, &specialization.constants())
     }
 
+    /// Builds the pipelines with an exact teapot fragment's Newton steps set as a mesh
+    /// pipeline sets them for an object (`render::teapot_newton_steps`: 1 from level 9 up, else
+    /// the shader's default [`crate::geometry::FRAGMENT_NEWTON_STEPS`]).
+    #[must_use]
+    pub fn with_newton_steps(context: &GpuContext, steps: u32) -> Self {
+        Self::build(context, &[("FRAGMENT_NEWTON_STEPS", f64::from(steps))])
+    }
+
     fn build(context: &GpuContext, constants: &[(&str, f64)]) -> Self {
         let module = context.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("eval.wgsl"),
