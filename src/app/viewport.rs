@@ -14,7 +14,7 @@ use glam::{Quat, Vec3};
 pub use super::drawer::Quality;
 use super::drawer::{Drawer, Drawn, Request};
 use crate::render::gpu::layout::{GpuFrame, GpuObject};
-use crate::render::gpu::{GpuContext, Offscreen};
+use crate::render::gpu::{GpuContext, LightingSpecialization, Offscreen};
 use crate::scene::{Camera, Projection, Scene};
 
 /// How long the scene must stay unchanged before the full-quality frame is drawn.
@@ -80,8 +80,9 @@ pub struct Viewport {
     /// scale or whether MSAA was on.
     asked_draft: Option<(Arc<Scene>, [u32; 2], f32)>,
     asked_full: Option<(Arc<Scene>, [u32; 2], bool)>,
-    /// Whether the draft thread has drawn, unseen, the smallest draft ([`Drawer::warm`]).
-    warmed: bool,
+    /// The lighting of the last scene whose smallest draft the draft thread drew unseen
+    /// ([`Viewport::warm_drafts`]): pipelines are built per lighting.
+    warmed: Option<LightingSpecialization>,
     sequence: u64,
     /// When the scene or the size last changed.
     changed_at: Instant,
@@ -142,7 +143,7 @@ impl Viewport {
             shown: None,
             asked_draft: None,
             asked_full: None,
-            warmed: false,
+            warmed: None,
             sequence: 0,
             changed_at: Instant::now(),
             last_seen: None,
@@ -470,7 +471,7 @@ impl Viewport {
             });
             self.asked_full = Some((Arc::clone(scene), size, self.msaa));
         }
-        if full_shown && !self.warmed {
+        if full_shown {
             self.warm_drafts(scene, size);
         }
         if !still {
@@ -478,13 +479,18 @@ impl Viewport {
         }
     }
 
-    /// Once the first full frame is on show, has the draft thread draw the smallest draft
-    /// unseen, so that the pipelines small drafts need are built before the first drag: an
-    /// exact teapot takes one Newton step on meshes from level 9 up and two below, each a
-    /// pipeline of its own (`render::teapot_newton_steps`), and building the other at the
-    /// plate's first drag showed its first draft 0.4–0.5 s late (an empty Mesa shader cache).
+    /// Once a full frame is on show, for each lighting the first time, has the draft thread
+    /// draw the smallest draft unseen, so that the pipelines small drafts need are built before
+    /// the next drag: an exact teapot takes one Newton step on meshes from level 9 up and two
+    /// below, each a pipeline of its own (`render::teapot_newton_steps`), and building the
+    /// other at the plate's first drag showed its first draft 0.4–0.5 s late (an empty Mesa
+    /// shader cache).
     fn warm_drafts(&mut self, scene: &Arc<Scene>, size: [u32; 2]) {
-        self.warmed = true;
+        let lighting = LightingSpecialization::of(scene);
+        if self.warmed == Some(lighting) {
+            return;
+        }
+        self.warmed = Some(lighting);
         self.draft.warm(Request {
             quality: Quality::Draft,
             viewport: size,
