@@ -110,16 +110,14 @@ impl Drawer {
         self.shared.done.lock().unwrap_or_else(PoisonError::into_inner).take()
     }
 
-    /// Whether a request is waiting, being drawn, or drawn and not yet taken.
+    /// Whether a request is waiting, being drawn, or drawn and not yet taken. The thread marks
+    /// a request drawn while it holds the pending one's lock, so under that lock one of the two
+    /// shows it (read the other way round, a request taken between them showed as neither).
     #[must_use]
     pub fn busy(&self) -> bool {
-        self.shared.drawing.load(Ordering::Acquire)
-            || self
-                .shared
-                .pending
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .is_some()
+        let pending = self.shared.pending.lock().unwrap_or_else(PoisonError::into_inner);
+        pending.is_some()
+            || self.shared.drawing.load(Ordering::Acquire)
             || self
                 .shared
                 .done
