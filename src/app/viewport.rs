@@ -439,7 +439,7 @@ impl Viewport {
             .as_ref()
             .is_some_and(|(s, sz, asked)| Arc::ptr_eq(s, scene) && *sz == size && *asked == scale);
         if !current && !asked_draft {
-            let draft = size.map(|side| ((side as f32 * scale).round() as u32).max(1));
+            let draft = draft_size(size, scale);
             self.sequence += 1;
             self.draft.request(Request {
                 quality: Quality::Draft,
@@ -496,7 +496,7 @@ impl Viewport {
             viewport: size,
             sequence: self.sequence,
             scene: Arc::clone(scene),
-            size: size.map(|side| ((side as f32 * MIN_DRAFT_SCALE).round() as u32).max(1)),
+            size: draft_size(size, MIN_DRAFT_SCALE),
             samples: 1,
             truth: false,
         });
@@ -569,6 +569,11 @@ impl Viewport {
 /// The drafts' running cost per pixel after one more that cost `cost` (the first sets it).
 fn running_cost(previous: Option<f64>, cost: f64) -> f64 {
     previous.map_or(cost, |c| c + DRAFT_COST_WEIGHT * (cost - c))
+}
+
+/// A draft's size in pixels: the viewport's `size` at `scale`, at least one pixel a side.
+fn draft_size(size: [u32; 2], scale: f32) -> [u32; 2] {
+    size.map(|side| ((side as f32 * scale).round() as u32).max(1))
 }
 
 /// The fraction of a viewport of `viewport` pixels a draft is drawn at so that, at `ms_per_pixel`,

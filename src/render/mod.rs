@@ -198,7 +198,7 @@ pub struct ExactSurface {
     world_from_object: Mat4,
     object_from_world: Mat4,
     normal_matrix: Mat3,
-    /// The teapot's Newton steps per fragment ([`teapot_newton_steps`]).
+    /// The teapot's Newton steps per fragment ([`teapot_newton_steps`]; 0 for other shapes).
     newton_steps: u32,
 }
 
@@ -216,7 +216,12 @@ impl ExactSurface {
                 world_from_object,
                 object_from_world: world_from_object.inverse(),
                 normal_matrix: object.normal_matrix(),
-                newton_steps: teapot_newton_steps(tessellation_level(scene, index, view)),
+                // Only the teapot's solve has steps; the sphere's level is not worked out for it.
+                newton_steps: if object.shape == Shape::Teapot {
+                    teapot_newton_steps(tessellation_level(scene, index, view))
+                } else {
+                    0
+                },
             }
         })
     }

@@ -166,7 +166,6 @@ impl GpuFrame {
     #[must_use]
     pub fn for_view(scene: &Scene, view: &View, light_count: usize) -> Self {
         Self {
-            world_from_clip: view.world_from_clip.to_cols_array_2d(),
             viewport: [view.width as f32, view.height as f32, 0.0, 0.0],
             ..Self::new(scene, view.clip_from_world, light_count)
         }
