@@ -149,7 +149,7 @@ fn fs_fragment_lit(in: FragmentIn) -> @location(0) vec4<f32> {
 
 // The patch point a teapot fragment's view ray hits, refined from the interpolated (u, v),
 // in object space, with the ray's direction there; where the solve fails, the patch normal at
-// the interpolated (u, v) in `exact.point.normal`.
+// the interpolated (u, v) in `exact.point.normal` (exact_patch_point).
 struct TeapotFragment {
     exact: SurfaceHit,
     d: vec3<f32>,
@@ -159,12 +159,7 @@ fn teapot_fragment(in: FragmentIn) -> TeapotFragment {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
     let patch_index = min(u32(max(round(in.surface.z), 0.0)), arrayLength(&s_patches) / 16u - 1u);
-    let net = load_net(patch_index);
-    var exact = exact_patch_point(net, o, d, in.surface.xy, TEAPOT_OUTWARD);
-    if !exact.hit {
-        exact.point.normal = patch_point(net, clamp(in.surface.xy, vec2<f32>(0.0), vec2<f32>(1.0)), TEAPOT_OUTWARD).normal;
-    }
-    return TeapotFragment(exact, d);
+    return TeapotFragment(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD), d);
 }
 
 // What a teapot fragment shows: the exact point, or where the solve failed the chord point
@@ -189,8 +184,9 @@ fn hidden_by_body(fragment: TeapotFragment) -> bool {
 }
 
 // The triangles of the handle and the spout's root near the body (join_indices in
-// teapot.rs), drawn apart so that no other fragment pays for it: as fs_fragment_exact, but a fragment with the body in front of its point is
-// discarded, so the patches decide which is nearer where they meet the body, not the chords.
+// teapot.rs), drawn apart so that no other fragment pays for it: as fs_fragment_exact, but a
+// fragment with the body in front of its point is discarded, so the patches decide which is
+// nearer where they meet the body, not the chords.
 @fragment
 fn fs_fragment_exact_join(in: FragmentIn) -> @location(0) vec4<f32> {
     let fragment = teapot_fragment(in);

@@ -55,18 +55,6 @@ const FRAGMENT_NEWTON_TOLERANCE: f32 = 1.0e-3;
 // The residual at which a fragment's solve stops before its last step (FRAGMENT_NEWTON_SETTLED).
 const FRAGMENT_NEWTON_SETTLED: f32 = 3.0e-5;
 
-// One step of de Casteljau's construction, exact between equal points.
-fn lerp_exact(a: vec3<f32>, b: vec3<f32>, t: f32) -> vec3<f32> {
-    return select(a * (1.0 - t) + b * t, a, all(a == b));
-}
-
-fn de_casteljau(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, t: f32) -> vec3<f32> {
-    let a = lerp_exact(c0, c1, t);
-    let b = lerp_exact(c1, c2, t);
-    let d = lerp_exact(c2, c3, t);
-    return lerp_exact(lerp_exact(a, b, t), lerp_exact(b, d, t), t);
-}
-
 // The cubic Bernstein polynomials B0..B3 at t.
 fn bernstein(t: f32) -> vec4<f32> {
     let s = 1.0 - t;
@@ -94,32 +82,10 @@ fn rows_weighted(net: ControlNet, w: vec4<f32>) -> mat4x3<f32> {
     );
 }
 
-// p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v of the patch at (u, v) (BicubicPatch::evaluate). The rows are
-// written out, not looped over: an array indexed by a loop counter went to scratch memory on
-// lavapipe (exact frames 8 % slower).
-fn evaluate_patch(net: ControlNet, u: f32, v: f32) -> SurfaceDerivatives {
-    let bu = bernstein(u);
-    let du = bernstein_derivative(u);
-    let bv = bernstein(v);
-    let dv = bernstein_derivative(v);
-    let along_u = rows_weighted(net, du);
-    let across = rows_weighted(net, bu);
-    let rows = mat4x3<f32>(
-        de_casteljau(net[0], net[1], net[2], net[3], u),
-        de_casteljau(net[4], net[5], net[6], net[7], u),
-        de_casteljau(net[8], net[9], net[10], net[11], u),
-        de_casteljau(net[12], net[13], net[14], net[15], u),
-    );
-    return SurfaceDerivatives(
-        de_casteljau(rows[0], rows[1], rows[2], rows[3], v),
-        weighted(along_u[0], along_u[1], along_u[2], along_u[3], bv),
-        weighted(across[0], across[1], across[2], across[3], dv),
-        weighted(along_u[0], along_u[1], along_u[2], along_u[3], dv),
-    );
-}
-
 // p, ∂p/∂u, ∂p/∂v and ∂²p/∂u∂v at (u, v) from the Bernstein sums alone, for the Newton steps
-// and the shaded point (BicubicPatch::evaluate_partials).
+// and the shaded point (BicubicPatch::evaluate_partials). The rows are written out, not looped
+// over: an array indexed by a loop counter went to scratch memory on lavapipe (exact frames
+// 8 % slower).
 fn evaluate_partials(net: ControlNet, u: f32, v: f32) -> SurfaceDerivatives {
     let bu = bernstein(u);
     let du = bernstein_derivative(u);
@@ -148,11 +114,6 @@ fn parametric_normal(d: SurfaceDerivatives, inward: vec2<f32>) -> vec4<f32> {
     let scale = max(dot(d.du, d.du), dot(d.dv, d.dv));
     let limit = select(inward.y * cross(d.duv, d.dv), inward.x * cross(d.du, d.duv), dot(d.dv, d.dv) < dot(d.du, d.du));
     return safe_normalize(select(limit, cross_product, length(cross_product) > DEGENERATE_RATIO * scale));
-}
-
-// The patch's point and unit normal at uv (patch_point); +y where no normal exists.
-fn patch_point(net: ControlNet, uv: vec2<f32>, outward: f32) -> SurfacePoint {
-    return point_from(evaluate_patch(net, uv.x, uv.y), uv, outward);
 }
 
 // The point and unit normal from the derivatives d at uv (point_from).
@@ -219,11 +180,11 @@ fn newton_steps(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: PatchIterate
     return last;
 }
 
-// ray_patch with FRAGMENT_NEWTON_STEPS steps and FRAGMENT_NEWTON_SETTLED: the first step
-// written out and the rest looped over only where there are more. A loop, even one lavapipe
-// leaves at once, cost the plate's frame about 7 %.
-fn fragment_ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>) -> PatchIterate {
-    let first = newton_iterate(net, o, d, start_iterate(net, seed));
+// ray_patch from `start` with FRAGMENT_NEWTON_STEPS steps and FRAGMENT_NEWTON_SETTLED: the
+// first step written out and the rest looped over only where there are more. A loop, even one
+// lavapipe leaves at once, cost the plate's frame about 7 %.
+fn fragment_ray_patch(net: ControlNet, o: vec3<f32>, d: vec3<f32>, start: PatchIterate) -> PatchIterate {
+    let first = newton_iterate(net, o, d, start);
     if FRAGMENT_NEWTON_STEPS == 1u {
         return first;
     }
@@ -237,13 +198,17 @@ struct SurfaceHit {
 }
 
 // The patch point the view ray through chord point o (direction d, object space) hits, by
-// fragment_ray_patch from seed, and its normal, both from the Bernstein sums; hit = false
-// where the solve fails (exact_patch_point). Nothing is evaluated for a fallback: the caller
-// shades the chord point there, so a fragment pays for no second surface.
+// fragment_ray_patch from seed, and its normal, both from the Bernstein sums (exact_patch_point).
+// Where the solve fails, hit = false and the point and normal are the patch's at the seed,
+// taken from the solve's start: the caller shades the chord point with that normal
+// (ExactSurface::point), and no fragment evaluates the patch a third time for it.
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
-    let last = fragment_ray_patch(net, o, d, seed);
-    let converged = last.found && residual(last, o, d) < FRAGMENT_NEWTON_TOLERANCE;
-    return SurfaceHit(point_from(last.at, last.uv, outward), converged);
+    let start = start_iterate(net, seed);
+    let last = fragment_ray_patch(net, o, d, start);
+    if last.found && residual(last, o, d) < FRAGMENT_NEWTON_TOLERANCE {
+        return SurfaceHit(point_from(last.at, last.uv, outward), true);
+    }
+    return SurfaceHit(point_from(start.at, start.uv, outward), false);
 }
 
 // Newton steps a join fragment spends on the body in front of it (JOIN_NEWTON_STEPS in ray.rs).

@@ -1051,9 +1051,8 @@ fn plane_and_teapot_facet_normals_match_on_gpu_and_cpu() {
 /// The deferred exact teapot (one sample a pixel: a surface pass, then each pixel solved
 /// once) matches the CPU renderer on the plate and on teapot.toml drawn after a view of it
 /// moved aside (the surface buffer keeps the last frame where nothing is drawn), and the
-/// forward one (what
-/// 4x MSAA draws) matches it inside the teapot, away from the outline, where coverage does
-/// not decide.
+/// forward one (what 4x MSAA draws) matches it inside the teapot, away from the outline,
+/// where coverage does not decide.
 #[test]
 fn deferred_and_forward_exact_teapots_match_the_cpu() {
     let Some(mut deferred) = gpu(Offscreen::new) else {

@@ -632,6 +632,7 @@ impl MeshRenderer {
     /// (reading the buffer [`MeshRenderer::bind_surface_buffer`] bound), then the other draws.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         if let Some(surface) = &self.surface_binding {
+            pass.set_bind_group(1, surface, &[]);
             for resolve in &self.resolves {
                 let Some(pipeline) = self.pipelines.get(&resolve.specialization) else {
                     continue;
@@ -642,7 +643,6 @@ impl MeshRenderer {
                 }
                 pass.set_pipeline(pipeline);
                 pass.set_bind_group(0, &self.bind_group, &[self.objects.offset(resolve.object)]);
-                pass.set_bind_group(1, surface, &[]);
                 pass.set_scissor_rect(x, y, width, height);
                 pass.draw(0..3, 0..1);
             }
