@@ -207,14 +207,20 @@ struct SurfaceHit {
 // fragment_ray_patch from seed, and its normal, both from the Bernstein sums (exact_patch_point).
 // Where the solve fails, hit = false and the point and normal are the patch's at the seed,
 // taken from the solve's start: the caller shades the chord point with that normal
-// (ExactSurface::point), and no fragment evaluates the patch a third time for it.
+// (ExactSurface::point), and no fragment evaluates the patch a third time for it. The iterate
+// is chosen before its normal is taken: lavapipe took both normals (3 % more of the colour
+// pass's instructions).
 fn exact_patch_point(net: ControlNet, o: vec3<f32>, d: vec3<f32>, seed: vec2<f32>, outward: f32) -> SurfaceHit {
     let start = start_iterate(net, seed);
     let last = fragment_ray_patch(net, o, d, start);
-    if last.found && residual(last, o, d) < FRAGMENT_NEWTON_TOLERANCE {
-        return SurfaceHit(point_from(last.at, last.uv, outward), true);
-    }
-    return SurfaceHit(point_from(start.at, start.uv, outward), false);
+    let hit = last.found && residual(last, o, d) < FRAGMENT_NEWTON_TOLERANCE;
+    let at = SurfaceDerivatives(
+        select(start.at.p, last.at.p, hit),
+        select(start.at.du, last.at.du, hit),
+        select(start.at.dv, last.at.dv, hit),
+        select(start.at.duv, last.at.duv, hit),
+    );
+    return SurfaceHit(point_from(at, select(start.uv, last.uv, hit), outward), hit);
 }
 
 // Newton steps a join fragment spends on the body in front of it (JOIN_NEWTON_STEPS in ray.rs).
