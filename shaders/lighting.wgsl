@@ -57,8 +57,6 @@ struct Frame {
     forward: vec4<f32>,
     // x: the exposure every displayed colour is multiplied by before clamping.
     display: vec4<f32>,
-    // The inverse of clip_from_world (the deferred colour pass's points from their depth).
-    world_from_clip: mat4x4<f32>,
     // xy: the image's width and height in pixels.
     viewport: vec4<f32>,
 }

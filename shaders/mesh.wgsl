@@ -10,6 +10,9 @@ struct Object {
     normal_matrix: mat4x4<f32>,
     // The inverse of world_from_object.
     object_from_world: mat4x4<f32>,
+    // object_from_world times the inverse of clip_from_world: the deferred colour pass's object
+    // points from their depth.
+    object_from_clip: mat4x4<f32>,
     // The eye in the object's space: w = 1 the eye point, w = 0 the direction toward a viewer
     // at infinity (View::eye_in).
     eye: vec4<f32>,
@@ -160,8 +163,14 @@ struct TeapotFragment {
 fn teapot_fragment(in: FragmentIn) -> TeapotFragment {
     let o = (u_object.object_from_world * vec4<f32>(in.world_position, 1.0)).xyz;
     let d = (u_object.object_from_world * vec4<f32>(ray_direction(in.world_position), 0.0)).xyz;
-    let patch_index = min(u32(max(round(in.surface.z), 0.0)), TEAPOT_PATCHES - 1u);
-    return TeapotFragment(exact_patch_point(load_net(patch_index), o, d, in.surface.xy, TEAPOT_OUTWARD), d);
+    return TeapotFragment(teapot_exact(o, d, in.surface), d);
+}
+
+// The patch point the view ray through the object point o (direction d) hits, refined from
+// the seed (u, v, patch) `surface` (exact_patch_point).
+fn teapot_exact(o: vec3<f32>, d: vec3<f32>, surface: vec3<f32>) -> SurfaceHit {
+    let patch_index = min(u32(max(round(surface.z), 0.0)), TEAPOT_PATCHES - 1u);
+    return exact_patch_point(load_net(patch_index), o, d, surface.xy, TEAPOT_OUTWARD);
 }
 
 // What a teapot fragment shows: the exact point, or where the solve failed the chord point
@@ -274,8 +283,10 @@ fn vs_resolve(@builtin(vertex_index) k: u32) -> @builtin(position) vec4<f32> {
     return vec4<f32>(2.0 * corner - 1.0, 1.0, 1.0);
 }
 
-// The exact teapot from its surface seed: the fragment's point from the depth, then as
-// fs_fragment_exact. Pixels of other objects are discarded.
+// The exact teapot from its surface seed: the fragment's point in the object's space from the
+// depth and its view ray from the object's eye (View::eye_in: o − eye, or the direction
+// toward a viewer at infinity reversed), then as fs_fragment_exact. Pixels of other objects
+// are discarded.
 @fragment
 fn fs_resolve_teapot(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
     let seed = textureLoad(t_surface, vec2<i32>(pixel.xy), 0);
@@ -284,10 +295,12 @@ fn fs_resolve_teapot(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f
     }
     let ndc = vec2<f32>(2.0 * pixel.x / u_frame.viewport.x - 1.0, 1.0 - 2.0 * pixel.y / u_frame.viewport.y);
     let depth = f32(seed.y & DEPTH_MASK) / f32(DEPTH_MASK);
-    let world = u_frame.world_from_clip * vec4<f32>(ndc, depth, 1.0);
+    let object = u_object.object_from_clip * vec4<f32>(ndc, depth, 1.0);
+    let o = object.xyz / object.w;
+    let d = select(o - u_object.eye.xyz, -u_object.eye.xyz, u_object.eye.w == 0.0);
     var in: FragmentIn;
     in.clip = pixel;
-    in.world_position = world.xyz / world.w;
+    in.world_position = (u_object.world_from_object * vec4<f32>(o, 1.0)).xyz;
     in.surface = vec3<f32>(unpack2x16unorm(seed.x), f32((seed.y >> PATCH_SHIFT) & PATCH_MASK));
-    return teapot_colour(in, teapot_fragment(in).exact);
+    return teapot_colour(in, teapot_exact(o, d, in.surface));
 }

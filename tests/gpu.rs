@@ -241,11 +241,6 @@ fn gpu_layout_matches_wgsl() {
                 ("forward", offset_of!(GpuFrame, forward), mirrored_type(&frame.forward)),
                 ("display", offset_of!(GpuFrame, display), mirrored_type(&frame.display)),
                 (
-                    "world_from_clip",
-                    offset_of!(GpuFrame, world_from_clip),
-                    mirrored_type(&frame.world_from_clip),
-                ),
-                (
                     "viewport",
                     offset_of!(GpuFrame, viewport),
                     mirrored_type(&frame.viewport),
@@ -288,6 +283,11 @@ fn gpu_layout_matches_wgsl() {
                     "object_from_world",
                     offset_of!(GpuObject, object_from_world),
                     mirrored_type(&object.object_from_world),
+                ),
+                (
+                    "object_from_clip",
+                    offset_of!(GpuObject, object_from_clip),
+                    mirrored_type(&object.object_from_clip),
                 ),
                 ("eye", offset_of!(GpuObject, eye), mirrored_type(&object.eye)),
                 (

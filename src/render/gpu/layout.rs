@@ -61,8 +61,6 @@ pub struct GpuFrame {
     pub forward: [f32; 4],
     /// x: the exposure every displayed colour is multiplied by before clamping.
     pub display: [f32; 4],
-    /// The inverse of clip_from_world (the deferred colour pass's points from their depth).
-    pub world_from_clip: [[f32; 4]; 4],
     /// xy: the image's width and height in pixels.
     pub viewport: [f32; 4],
 }
@@ -91,6 +89,9 @@ pub struct GpuObject {
     pub normal_matrix: [[f32; 4]; 4],
     /// The inverse of world_from_object (view rays into the object's space).
     pub object_from_world: [[f32; 4]; 4],
+    /// object_from_world times the view's world_from_clip: the deferred colour pass's object
+    /// points from their depth.
+    pub object_from_clip: [[f32; 4]; 4],
     /// The eye in the object's space: w = 1 the eye point, w = 0 the direction toward a viewer
     /// at infinity ([`crate::render::View::eye_in`]; where a silhouette cap is placed from).
     pub eye: [f32; 4],
@@ -157,7 +158,6 @@ impl GpuFrame {
             eye: v4(scene.camera.eye, if perspective { 1.0 } else { 0.0 }),
             forward: v4(forward, 0.0),
             display: [scene.exposure, 0.0, 0.0, 0.0],
-            world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
             viewport: [0.0; 4],
         }
     }
@@ -201,6 +201,7 @@ impl GpuObject {
             world_from_object: transform.world_from_object().to_cols_array_2d(),
             normal_matrix: Mat4::from_mat3(object.normal_matrix()).to_cols_array_2d(),
             object_from_world: object_from_world.to_cols_array_2d(),
+            object_from_clip: (object_from_world * view.world_from_clip).to_cols_array_2d(),
             eye: view.eye_in(object_from_world).to_array(),
             join_shift: [join_shift, 0.0, 0.0, 0.0],
             material: GpuMaterial::new(&material),
