@@ -176,9 +176,18 @@ fn teapot_exact(o: vec3<f32>, d: vec3<f32>, surface: vec3<f32>) -> SurfaceHit {
 // What a teapot fragment shows: the exact point, or where the solve failed the chord point
 // with the patch normal at the interpolated (u, v) (ExactSurface::point).
 fn teapot_colour(in: FragmentIn, exact: SurfaceHit) -> vec4<f32> {
-    let point = to_world_point(exact.point);
-    let position = select(in.world_position, point.position, exact.hit);
-    return vec4<f32>(fragment_colour(u_object.material, position, point.normal), 1.0);
+    return lit_teapot(u_object.material, upper_3x3(u_object.normal_matrix), in.world_position, exact);
+}
+
+// The upper 3×3 of m.
+fn upper_3x3(m: mat4x4<f32>) -> mat3x3<f32> {
+    return mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz);
+}
+
+// teapot_colour with the object's material and normal matrix given.
+fn lit_teapot(material: Material, normal_matrix: mat3x3<f32>, chord: vec3<f32>, exact: SurfaceHit) -> vec4<f32> {
+    let position = select(chord, (u_object.world_from_object * vec4<f32>(exact.point.position, 1.0)).xyz, exact.hit);
+    return vec4<f32>(fragment_colour(material, position, normal_matrix * exact.point.normal), 1.0);
 }
 
 // The teapot's exact surface: the patch point the fragment's view ray hits, refined from the
@@ -277,10 +286,38 @@ fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec2<u32> {
 
 // The colour pass's triangle over the whole image at the far plane: its depth test (greater)
 // passes only where the surface pass drew, its object's scissor keeps it to the object.
+// What the colour pass reads of its object, passed on by vs_resolve as flat varyings: a vertex
+// shader on lavapipe loads a uniform once, a fragment shader gathers it lane by lane.
+struct ResolveIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) @interpolate(flat) object_from_clip_0: vec4<f32>,
+    @location(1) @interpolate(flat) object_from_clip_1: vec4<f32>,
+    @location(2) @interpolate(flat) object_from_clip_2: vec4<f32>,
+    @location(3) @interpolate(flat) object_from_clip_3: vec4<f32>,
+    @location(4) @interpolate(flat) eye: vec4<f32>,
+    @location(5) @interpolate(flat) normal_0: vec3<f32>,
+    @location(6) @interpolate(flat) normal_1: vec3<f32>,
+    @location(7) @interpolate(flat) normal_2: vec3<f32>,
+    @location(8) @interpolate(flat) ambient: vec4<f32>,
+    @location(9) @interpolate(flat) diffuse: vec4<f32>,
+    @location(10) @interpolate(flat) specular: vec4<f32>,
+    @location(11) @interpolate(flat) emission: vec4<f32>,
+    @location(12) @interpolate(flat) exponents: vec4<f32>,
+}
+
 @vertex
-fn vs_resolve(@builtin(vertex_index) k: u32) -> @builtin(position) vec4<f32> {
+fn vs_resolve(@builtin(vertex_index) k: u32) -> ResolveIn {
     let corner = vec2<f32>(f32((k << 1u) & 2u), f32(k & 2u));
-    return vec4<f32>(2.0 * corner - 1.0, 1.0, 1.0);
+    let m = u_object.object_from_clip;
+    let n = u_object.normal_matrix;
+    let material = u_object.material;
+    return ResolveIn(
+        vec4<f32>(2.0 * corner - 1.0, 1.0, 1.0),
+        m[0], m[1], m[2], m[3],
+        u_object.eye,
+        n[0].xyz, n[1].xyz, n[2].xyz,
+        material.ambient, material.diffuse, material.specular, material.emission, material.exponents,
+    );
 }
 
 // The exact teapot from its surface seed: the fragment's point in the object's space from the
@@ -288,19 +325,22 @@ fn vs_resolve(@builtin(vertex_index) k: u32) -> @builtin(position) vec4<f32> {
 // toward a viewer at infinity reversed), then as fs_fragment_exact. Pixels of other objects
 // are discarded.
 @fragment
-fn fs_resolve_teapot(@builtin(position) pixel: vec4<f32>) -> @location(0) vec4<f32> {
+fn fs_resolve_teapot(resolve: ResolveIn) -> @location(0) vec4<f32> {
+    let pixel = resolve.clip;
     let seed = textureLoad(t_surface, vec2<i32>(pixel.xy), 0);
     if (seed.y >> KEY_SHIFT) != u_object.key.x {
         discard;
     }
     let ndc = vec2<f32>(2.0 * pixel.x / u_frame.viewport.x - 1.0, 1.0 - 2.0 * pixel.y / u_frame.viewport.y);
     let depth = f32(seed.y & DEPTH_MASK) / f32(DEPTH_MASK);
-    let object = u_object.object_from_clip * vec4<f32>(ndc, depth, 1.0);
+    let object_from_clip = mat4x4<f32>(resolve.object_from_clip_0, resolve.object_from_clip_1, resolve.object_from_clip_2, resolve.object_from_clip_3);
+    let object = object_from_clip * vec4<f32>(ndc, depth, 1.0);
     let o = object.xyz / object.w;
-    let d = select(o - u_object.eye.xyz, -u_object.eye.xyz, u_object.eye.w == 0.0);
-    var in: FragmentIn;
-    in.clip = pixel;
-    in.world_position = (u_object.world_from_object * vec4<f32>(o, 1.0)).xyz;
-    in.surface = vec3<f32>(unpack2x16unorm(seed.x), f32((seed.y >> PATCH_SHIFT) & PATCH_MASK));
-    return teapot_colour(in, teapot_exact(o, d, in.surface));
+    let eye = resolve.eye;
+    let d = select(o - eye.xyz, -eye.xyz, eye.w == 0.0);
+    let surface = vec3<f32>(unpack2x16unorm(seed.x), f32((seed.y >> PATCH_SHIFT) & PATCH_MASK));
+    let material = Material(resolve.ambient, resolve.diffuse, resolve.specular, resolve.emission, resolve.exponents);
+    let normal_matrix = mat3x3<f32>(resolve.normal_0, resolve.normal_1, resolve.normal_2);
+    let chord = (u_object.world_from_object * vec4<f32>(o, 1.0)).xyz;
+    return lit_teapot(material, normal_matrix, chord, teapot_exact(o, d, surface));
 }
