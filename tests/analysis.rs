@@ -270,7 +270,9 @@ fn teapot_joins_are_decided_by_the_patches_not_the_chords() {
 fn a_join_seen_from_the_spouts_side_is_decided_by_the_patches_too() {
     // From this eye the spout is nearer than the body in a few pixels of its join while its
     // chords lie behind the body's: 0.40 steps RMS (max 47) until the join triangles took
-    // their depth from vertices moved toward the eye (render::join_depth).
+    // their depth from vertices moved toward the eye (render::join_depth). Then 0.05 (max 2);
+    // 0.052 (max 4) since the outline mesh is cut by its chords' distance across the surface,
+    // with one Newton step from its seeds.
     let mut scene = shipped("teapot.toml");
     scene.camera.eye = Vec3::new(2.8, 0.4, 2.0);
     let (w, h) = (400, 300);
@@ -279,7 +281,7 @@ fn a_join_seen_from_the_spouts_side_is_decided_by_the_patches_too() {
         &ground_truth(&scene, w, h),
     );
     assert!(
-        error.rmse <= 0.05 && error.max <= 2,
+        error.rmse <= 0.06 && error.max <= 4,
         "interior RMS {} (max {})",
         error.rmse,
         error.max
@@ -290,7 +292,8 @@ fn a_join_seen_from_the_spouts_side_is_decided_by_the_patches_too() {
 fn picking_at_a_join_finds_the_part_in_front() {
     // At (170, 150) the body lies 0.0003 units in front of the spout along the view ray, and
     // the spout's chord in front of the body's: the pick skips the hidden spout, as the
-    // renderers do, and finds the truth's point (its depth to 1e-5).
+    // renderers do, and finds the truth's point: its depth within 2.5e-5, a third of the
+    // 7.6e-5 that 0.0003 units along the ray make there (1.2e-5 off: one Newton step).
     let scene = shipped("teapot.toml");
     let (w, h) = (256, 256);
     let truth = ground_truth(&scene, w, h);
@@ -301,7 +304,7 @@ fn picking_at_a_join_finds_the_part_in_front() {
     let depth = truth.depth[(150 * w + 170) as usize];
     assert_eq!(object, 0);
     assert!(
-        (clip.z / clip.w - depth).abs() < 1e-5,
+        (clip.z / clip.w - depth).abs() < 2.5e-5,
         "picked depth {} against the truth's {depth}",
         clip.z / clip.w
     );

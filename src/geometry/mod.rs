@@ -21,8 +21,8 @@ pub use ray::{
 };
 pub use sphere::{cap_sees_sphere, silhouette_cap, silhouette_cap_point, sphere, sphere_derivatives};
 pub use teapot::{
-    JOIN_PATCHES, TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, body_seed, join_indices, mesh_chord_sag, outline_grids, teapot,
-    teapot_chord_sag, teapot_outline, teapot_patches,
+    JOIN_PATCHES, TEAPOT_OUTWARD, TEAPOT_PATCH_COUNT, body_seed, join_indices, mesh_chord_sag, mesh_surface_distance,
+    outline_grids, teapot, teapot_chord_sag, teapot_outline, teapot_patches,
 };
 pub use transform::Transform;
 

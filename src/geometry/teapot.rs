@@ -177,8 +177,8 @@ pub fn teapot(level: u32) -> Mesh {
 }
 
 /// The teapot's outline mesh at `level`: each patch cut along u and along v only as finely as
-/// that direction's own curvature asks, so that no chord sags more than the uniform grid's
-/// worst at `level` ([`outline_grids`]). For shading that does not come from the triangles
+/// that direction's own curvature asks, so that no chord lies farther from the surface than
+/// the uniform grid's worst chord sag at `level` ([`outline_grids`]). For shading that does not come from the triangles
 /// (exact normals per fragment), where they carry only the outline and the depth. The
 /// triangles that test the body in front of them come last ([`join_indices`]).
 #[must_use]
@@ -190,7 +190,12 @@ pub fn teapot_outline(level: u32) -> Mesh {
 
 /// Per patch, the segments along u and along v of the outline mesh at `level`, within the
 /// sag the level-of-detail rule allows there, S (8 / level)², S being the uniform grid's
-/// largest sag at 8 ([`teapot_chord_sag`]; sag falls as 1/n²). Each direction starts at
+/// largest sag at 8 ([`teapot_chord_sag`]; sag falls as 1/n²). A chord's sag here is its
+/// distance across the surface ([`mesh_surface_distance`]), which is what moves the outline:
+/// where the patch's parameters run unevenly (the lid's knob, the bottom's rim), the patch
+/// point at a chord point's (u, v) lies mostly beside it, and counting that, as
+/// [`mesh_chord_sag`] does, cut those patches about twice as finely as the outline needs
+/// (and, through the edges they share, the rings of the body). Each direction starts at
 /// ⌈level √(s / S)⌉ for its own chords' sag s at 8 segments, and the direction whose chords
 /// sag most gains a segment until the patch's triangles (diagonals included) are within; edges
 /// two patches share then take the larger count, so the grids meet without cracks. Computed
@@ -235,31 +240,43 @@ fn graded_grids(level: u32) -> Vec<[u32; 2]> {
     counts.chunks_exact(2).map(|c| [c[0], c[1]]).collect()
 }
 
-/// The largest chord sag of patch `index` cut into `grid` (see [`mesh_chord_sag`]).
+/// The largest distance across the surface of patch `index`'s chords cut into `grid` (see
+/// [`mesh_surface_distance`]).
 fn patch_sag(index: usize, grid: [u32; 2]) -> f32 {
     let mut mesh = Mesh::default();
     push_patch(&mut mesh, index, grid);
-    mesh_chord_sag(&mesh)
+    mesh_surface_distance(&mesh)
 }
 
-/// The largest chord sag of `patch`'s lines along `direction` (0: u, 1: v) cut into
-/// `segments`, over 17 lines across the other direction: the chord's midpoint against the
-/// curve's.
+/// The largest distance across the surface of `patch`'s lines along `direction` (0: u, 1: v)
+/// cut into `segments`, over 17 lines across the other direction: the chord's midpoint against
+/// the curve's ([`distance_across`]).
 fn direction_sag(patch: &BicubicPatch, direction: usize, segments: u32) -> f32 {
-    let at = |t: f32, across: f32| {
-        let (u, v) = if direction == 0 { (t, across) } else { (across, t) };
-        patch.evaluate(u, v).p
+    let uv = |t: f32, across: f32| {
+        if direction == 0 {
+            Vec2::new(t, across)
+        } else {
+            Vec2::new(across, t)
+        }
     };
+    let at = |t: f32, across: f32| patch.evaluate(uv(t, across).x, uv(t, across).y).p;
     let mut sag = 0.0f32;
     for line in 0..=16 {
         let across = line as f32 / 16.0;
         for k in 0..segments {
             let (a, b) = (k as f32 / segments as f32, (k + 1) as f32 / segments as f32);
             let chord = 0.5 * (at(a, across) + at(b, across));
-            sag = sag.max((at(0.5 * (a + b), across) - chord).length());
+            sag = sag.max(distance_across(patch, uv(0.5 * (a + b), across), chord));
         }
     }
     sag
+}
+
+/// How far the chord point `chord` lies from the surface across it: its distance from the
+/// tangent plane at the patch point of (u, v) `uv` (the limit normal's at collapsed edges).
+fn distance_across(patch: &BicubicPatch, uv: Vec2, chord: Vec3) -> f32 {
+    let point = patch_point(patch, uv, TEAPOT_OUTWARD);
+    (point.position - chord).dot(point.normal).abs()
 }
 
 /// Classes of grid counts that must be equal: node 2k is patch k's count along u (its v = 0
@@ -338,12 +355,28 @@ pub fn teapot_chord_sag(level: u32) -> f32 {
     mesh_chord_sag(&teapot(level))
 }
 
-/// The largest chord sag of a teapot `mesh` (see [`teapot_chord_sag`]).
+/// The largest chord sag of a teapot `mesh` (see [`teapot_chord_sag`]): how far an
+/// interpolated (u, v) puts the patch point from the chord point, the distance a fragment's
+/// Newton steps start from.
 #[must_use]
 pub fn mesh_chord_sag(mesh: &Mesh) -> f32 {
+    largest_over_chords(mesh, |patch, uv, chord| (patch.evaluate(uv.x, uv.y).p - chord).length())
+}
+
+/// The largest distance of a teapot `mesh`'s chords across the surface, at the same points as
+/// [`mesh_chord_sag`] ([`distance_across`]): how far the mesh's outline lies inside the
+/// surface's.
+#[must_use]
+pub fn mesh_surface_distance(mesh: &Mesh) -> f32 {
+    largest_over_chords(mesh, distance_across)
+}
+
+/// The largest `distance(patch, (u, v), chord point)` over each triangle's centroid and edge
+/// midpoints, with (u, v) interpolated as the chord point is.
+fn largest_over_chords(mesh: &Mesh, distance: impl Fn(&BicubicPatch, Vec2, Vec3) -> f32) -> f32 {
     let patches = teapot_patches();
     let weights = [[1.0, 1.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0]];
-    let mut sag = 0.0f32;
+    let mut largest = 0.0f32;
     for t in mesh.indices.chunks_exact(3) {
         let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
         for w in weights {
@@ -351,8 +384,8 @@ pub fn mesh_chord_sag(mesh: &Mesh) -> f32 {
             let blend = |v: &[Vec3]| (w[0] * v[a] + w[1] * v[b] + w[2] * v[c]) / total;
             let (chord, surface) = (blend(&mesh.positions), blend(&mesh.surface));
             let patch = &patches[surface.z.round() as usize];
-            sag = sag.max((patch.evaluate(surface.x, surface.y).p - chord).length());
+            largest = largest.max(distance(patch, Vec2::new(surface.x, surface.y), chord));
         }
     }
-    sag
+    largest
 }

@@ -280,18 +280,9 @@ fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
     // FRAGMENT_NEWTON_SETTLED; their points are the two-step solve's within twice that and
     // their normals within 2e-3 radians (measured 1.3e-3 at the lid's rim, where the surface
     // turns sharply; 3.6e-5 on average; with 1e-4 for the threshold, 7.4e-3 and 1.7e-4).
-    let patches = teapot_patches();
-    let mesh = teapot(9);
     let (mut settled, mut tried, mut worst_angle, mut total_angle) = (0, 0, 0.0f32, 0.0f32);
     let (mut one_step_tried, mut one_step_worst, mut one_step_total) = (0, 0.0f32, 0.0f32);
-    for t in mesh.indices.chunks_exact(3).step_by(5) {
-        let corners = [0, 1, 2].map(|j| t[j] as usize);
-        let chord = corners.iter().map(|&i| mesh.positions[i]).sum::<Vec3>() / 3.0;
-        let seed = corners.iter().map(|&i| mesh.surface[i]).sum::<Vec3>() / 3.0;
-        let patch = &patches[seed.z.round() as usize];
-        let seed = glam::Vec2::new(seed.x, seed.y);
-        let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
-        let d = -(normal + 0.4 * normal.any_orthonormal_vector());
+    for (patch, chord, d, seed) in oblique_solves(&teapot(9)) {
         let (Some(early), Some(two)) = (
             exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD, FRAGMENT_NEWTON_STEPS),
             ray_patch(patch, chord, d, seed, FRAGMENT_NEWTON_STEPS, 0.0),
@@ -315,9 +306,8 @@ fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
             one_step_total += angle;
         }
     }
-    // One step alone (what the renderers take on such chords, render::teapot_newton_steps):
-    // measured 5.8e-4 rad on average and 0.057 at worst, at the lid's rim; every solve found
-    // the surface.
+    // One step alone: measured 5.8e-4 rad on average and 0.057 at worst, at the lid's rim;
+    // every solve found the surface.
     assert_eq!(one_step_tried, tried, "one step found the surface as often");
     assert!(
         one_step_worst < 0.1 && one_step_total / (one_step_tried as f32) < 1e-3,
@@ -332,6 +322,56 @@ fn a_solve_that_settles_early_lands_where_the_full_solve_does() {
     assert!(
         settled * 2 > tried,
         "{settled} of {tried} solves settled after one step"
+    );
+}
+
+/// A ray through each fifth triangle's centroid of a teapot `mesh`, oblique to the surface (the
+/// normal at the seed tilted by 0.4), with the patch, the chord point and the interpolated
+/// (u, v) seed.
+fn oblique_solves(mesh: &Mesh) -> Vec<(&'static BicubicPatch, Vec3, Vec3, glam::Vec2)> {
+    let patches = teapot_patches();
+    mesh.indices
+        .chunks_exact(3)
+        .step_by(5)
+        .map(|t| {
+            let corners = [0, 1, 2].map(|j| t[j] as usize);
+            let chord = corners.iter().map(|&i| mesh.positions[i]).sum::<Vec3>() / 3.0;
+            let seed = corners.iter().map(|&i| mesh.surface[i]).sum::<Vec3>() / 3.0;
+            let patch = &patches[seed.z.round() as usize];
+            let seed = glam::Vec2::new(seed.x, seed.y);
+            let normal = patch_point(patch, seed, TEAPOT_OUTWARD).normal;
+            (patch, chord, -(normal + 0.4 * normal.any_orthonormal_vector()), seed)
+        })
+        .collect()
+}
+
+#[test]
+fn one_newton_step_from_the_outline_meshs_seeds_finds_the_surface_almost_always() {
+    // What the renderers take at level 9 (render::teapot_newton_steps). Cut by its chords'
+    // distance across the surface, the outline mesh puts some seeds up to 0.024 units beside
+    // their hit where the parameters run unevenly (the uniform grid: 0.0076), and from such
+    // seeds on these oblique rays one step missed 9 of 412 solves (the fragment then shades the
+    // seed's normal), the rest within 0.026 rad of the full solve's normal, 1.2e-3 on average.
+    let (mut tried, mut found, mut worst, mut total) = (0, 0, 0.0f32, 0.0f32);
+    for (patch, chord, d, seed) in oblique_solves(&teapot_outline(9)) {
+        let Some(full) = ray_patch(patch, chord, d, seed, 8, 0.0) else {
+            continue;
+        };
+        tried += 1;
+        if let Some(single) = exact_patch_point(patch, chord, d, seed, TEAPOT_OUTWARD, 1) {
+            found += 1;
+            let angle = single
+                .normal
+                .angle_between(patch_point(patch, full.uv, TEAPOT_OUTWARD).normal);
+            worst = worst.max(angle);
+            total += angle;
+        }
+    }
+    assert!(found * 100 >= tried * 97, "one step found {found} of {tried}");
+    let mean = total / found as f32;
+    assert!(
+        worst < 0.1 && mean < 2e-3,
+        "normals {worst} rad apart at most, {mean} on average"
     );
 }
 
@@ -511,15 +551,25 @@ fn teapot_face_and_averaged_normals_come_from_its_triangles() {
     );
 }
 
-/// The outline mesh stays within the sag the level-of-detail rule allows at its level (or the
-/// uniform grid's own, where that is larger), with at most two thirds of its triangles.
+/// The outline mesh's chords lie no farther from the surface than the sag the level-of-detail
+/// rule allows at its level (or the uniform grid's own, where that is larger), measured across
+/// the surface and, at more points, by each point's nearest surface point; with at most two
+/// thirds of the uniform grid's triangles.
 #[test]
 fn outline_mesh_sags_no_more_than_the_uniform_grid_with_fewer_triangles() {
     for level in [4, 6, 9, 12, 24] {
         let (outline, uniform) = (teapot_outline(level), teapot(level));
         let allowed = (teapot_chord_sag(8) * (8.0 / level as f32).powi(2)).max(teapot_chord_sag(level));
-        let sag = mesh_chord_sag(&outline);
-        assert!(sag <= allowed, "level {level}: sag {sag} over {allowed}");
+        let across = mesh_surface_distance(&outline);
+        assert!(
+            across <= allowed,
+            "level {level}: {across} across the surface, over {allowed}"
+        );
+        let nearest = nearest_surface_distance(&outline);
+        assert!(
+            nearest <= allowed,
+            "level {level}: {nearest} from the nearest point, over {allowed}"
+        );
         assert!(
             outline.triangle_count() * 3 < uniform.triangle_count() * 2,
             "level {level}: {} triangles against {}",
@@ -527,6 +577,53 @@ fn outline_mesh_sags_no_more_than_the_uniform_grid_with_fewer_triangles() {
             uniform.triangle_count()
         );
     }
+}
+
+/// The largest distance from a point of a teapot mesh's triangles (13 per triangle) to the
+/// nearest point of its patch, found by Gauss-Newton steps on |p(u, v) − point|² from the
+/// interpolated (u, v).
+fn nearest_surface_distance(mesh: &Mesh) -> f32 {
+    let patches = teapot_patches();
+    let weights = [
+        [1.0, 1.0, 1.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [4.0, 1.0, 1.0],
+        [1.0, 4.0, 1.0],
+        [1.0, 1.0, 4.0],
+        [3.0, 1.0, 0.0],
+        [1.0, 3.0, 0.0],
+        [0.0, 3.0, 1.0],
+        [0.0, 1.0, 3.0],
+        [3.0, 0.0, 1.0],
+        [1.0, 0.0, 3.0],
+    ];
+    let mut largest = 0.0f32;
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+        for w in weights {
+            let total = w[0] + w[1] + w[2];
+            let blend = |v: &[Vec3]| (w[0] * v[a] + w[1] * v[b] + w[2] * v[c]) / total;
+            let (point, surface) = (blend(&mesh.positions), blend(&mesh.surface));
+            let patch = &patches[surface.z.round() as usize];
+            let mut uv = glam::Vec2::new(surface.x, surface.y);
+            for _ in 0..8 {
+                let e = patch.evaluate(uv.x, uv.y);
+                let r = e.p - point;
+                let (a11, a12, a22) = (e.du.dot(e.du), e.du.dot(e.dv), e.dv.dot(e.dv));
+                let det = a11 * a22 - a12 * a12;
+                if det.abs() < 1e-12 {
+                    break;
+                }
+                let (b1, b2) = (-r.dot(e.du), -r.dot(e.dv));
+                let step = glam::Vec2::new(b1 * a22 - b2 * a12, a11 * b2 - a12 * b1) / det;
+                uv = (uv + step).clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
+            }
+            largest = largest.max((patch.evaluate(uv.x, uv.y).p - point).length());
+        }
+    }
+    largest
 }
 
 /// Total length of the edges that only one triangle uses, with vertices matched by position.
@@ -545,19 +642,18 @@ fn open_edge_length(mesh: &Mesh) -> f32 {
     uses.values().filter(|(n, _)| *n == 1).map(|(_, length)| length).sum()
 }
 
-/// Where patches meet, the outline mesh's grids meet without cracks: its open edges (the
-/// spout's mouth, the lid's and rim's free edges) are as long as the uniform grid's, where a
-/// crack would open both of its sides.
+/// Where patches meet, the outline mesh's grids meet without cracks: its open edges are only
+/// the spout's mouth and the lid's and rim's free edges, chords of those curves, so no longer
+/// than the curves themselves (a fine uniform grid's open edges), where a crack would open
+/// both of its sides, and not much shorter (none is missing).
 #[test]
 fn outline_mesh_has_no_cracks() {
+    let curves = open_edge_length(&teapot(64));
     for level in [4, 9] {
-        let (outline, uniform) = (
-            open_edge_length(&teapot_outline(level)),
-            open_edge_length(&teapot(level)),
-        );
+        let outline = open_edge_length(&teapot_outline(level));
         assert!(
-            (outline - uniform).abs() < 0.01 * uniform,
-            "level {level}: open edges {outline} against {uniform}"
+            outline <= 1.001 * curves && outline >= 0.95 * curves,
+            "level {level}: open edges {outline} against the free edges' {curves}"
         );
     }
 }
