@@ -191,7 +191,8 @@ pub fn teapot_outline(level: u32) -> Mesh {
 /// Per patch, the segments along u and along v of the outline mesh at `level`, within the
 /// sag the level-of-detail rule allows there, S (8 / level)², S being the uniform grid's
 /// largest sag at 8 ([`teapot_chord_sag`]; sag falls as 1/n²). A chord's sag here is its
-/// distance across the surface ([`mesh_surface_distance`]), which is what moves the outline:
+/// distance across the surface ([`mesh_surface_distance`]; below level 9 also its seeds'
+/// distance, see `SURFACE_DISTANCE_LEVEL`), which is what moves the outline:
 /// where the patch's parameters run unevenly (the lid's knob, the bottom's rim), the patch
 /// point at a chord point's (u, v) lies mostly beside it, and counting that, as
 /// [`mesh_chord_sag`] does, cut those patches about twice as finely as the outline needs
@@ -209,18 +210,33 @@ pub fn outline_grids(level: u32) -> Vec<[u32; 2]> {
     grids.entry(level).or_insert_with(|| graded_grids(level)).clone()
 }
 
+/// From this level up the outline mesh is cut by its chords' distance across the surface
+/// alone. Below it, where fragments refine coarse seeds with two Newton steps, the seeds'
+/// distance from their patch points counts too ([`mesh_chord_sag`]): without it the plate at
+/// level 4 went from 2.2 to 7.3 steps RMS inside, at the lid's rim, where the solves from
+/// seeds that far off missed.
+const SURFACE_DISTANCE_LEVEL: u32 = 9;
+
 fn graded_grids(level: u32) -> Vec<[u32; 2]> {
-    static SAGS: std::sync::OnceLock<(Vec<[f32; 2]>, f32)> = std::sync::OnceLock::new();
-    let (sags, worst) = SAGS.get_or_init(|| {
+    type Sags = [Vec<[f32; 2]>; 2];
+    static SAGS: std::sync::OnceLock<(Sags, f32)> = std::sync::OnceLock::new();
+    let (all_sags, worst) = SAGS.get_or_init(|| {
         let patches = teapot_patches();
-        let sags = patches.iter().map(|p| [0, 1].map(|d| direction_sag(p, d, 8))).collect();
-        (sags, teapot_chord_sag(8))
+        let sags = |seeds: bool| {
+            patches
+                .iter()
+                .map(|p| [0, 1].map(|d| direction_sag(p, d, 8, seeds)))
+                .collect()
+        };
+        ([sags(false), sags(true)], teapot_chord_sag(8))
     });
+    let seeds = level < SURFACE_DISTANCE_LEVEL;
+    let sags = &all_sags[usize::from(seeds)];
     let allowed = worst * (8.0 / level as f32).powi(2);
     let mut counts: Vec<u32> = Vec::with_capacity(2 * sags.len());
     for (index, sag) in sags.iter().enumerate() {
         let mut grid = sag.map(|s| ((level as f32 * (s / worst).sqrt()).ceil() as u32).clamp(1, level));
-        while grid.iter().any(|&n| n < level) && patch_sag(index, grid) > allowed {
+        while grid.iter().any(|&n| n < level) && patch_sag(index, grid, seeds) > allowed {
             let coarser = if sag[0] / (grid[0] * grid[0]) as f32 >= sag[1] / (grid[1] * grid[1]) as f32 {
                 0
             } else {
@@ -241,17 +257,23 @@ fn graded_grids(level: u32) -> Vec<[u32; 2]> {
 }
 
 /// The largest distance across the surface of patch `index`'s chords cut into `grid` (see
-/// [`mesh_surface_distance`]).
-fn patch_sag(index: usize, grid: [u32; 2]) -> f32 {
+/// [`mesh_surface_distance`]), or with `seeds` the larger of that and their seeds' distance
+/// ([`mesh_chord_sag`]).
+fn patch_sag(index: usize, grid: [u32; 2], seeds: bool) -> f32 {
     let mut mesh = Mesh::default();
     push_patch(&mut mesh, index, grid);
-    mesh_surface_distance(&mesh)
+    let across = mesh_surface_distance(&mesh);
+    if seeds {
+        across.max(mesh_chord_sag(&mesh))
+    } else {
+        across
+    }
 }
 
 /// The largest distance across the surface of `patch`'s lines along `direction` (0: u, 1: v)
 /// cut into `segments`, over 17 lines across the other direction: the chord's midpoint against
-/// the curve's ([`distance_across`]).
-fn direction_sag(patch: &BicubicPatch, direction: usize, segments: u32) -> f32 {
+/// the curve's ([`distance_across`]); with `seeds`, or their distance apart, if larger.
+fn direction_sag(patch: &BicubicPatch, direction: usize, segments: u32, seeds: bool) -> f32 {
     let uv = |t: f32, across: f32| {
         if direction == 0 {
             Vec2::new(t, across)
@@ -266,7 +288,13 @@ fn direction_sag(patch: &BicubicPatch, direction: usize, segments: u32) -> f32 {
         for k in 0..segments {
             let (a, b) = (k as f32 / segments as f32, (k + 1) as f32 / segments as f32);
             let chord = 0.5 * (at(a, across) + at(b, across));
-            sag = sag.max(distance_across(patch, uv(0.5 * (a + b), across), chord));
+            let middle = uv(0.5 * (a + b), across);
+            let apart = if seeds {
+                (patch.evaluate(middle.x, middle.y).p - chord).length()
+            } else {
+                0.0
+            };
+            sag = sag.max(distance_across(patch, middle, chord)).max(apart);
         }
     }
     sag
