@@ -284,8 +284,6 @@ fn fs_surface_seed_join(in: FragmentIn) -> @location(0) vec2<u32> {
     return surface_seed(SurfaceIn(in.clip, in.surface));
 }
 
-// The colour pass's triangle over the whole image at the far plane: its depth test (greater)
-// passes only where the surface pass drew, its object's scissor keeps it to the object.
 // What the colour pass reads of its object, passed on by vs_resolve as flat varyings: a vertex
 // shader on lavapipe loads a uniform once, a fragment shader gathers it lane by lane.
 struct ResolveIn {
@@ -305,6 +303,8 @@ struct ResolveIn {
     @location(12) @interpolate(flat) exponents: vec4<f32>,
 }
 
+// The colour pass's triangle over the whole image at the far plane: its depth test (greater)
+// passes only where the surface pass drew, its object's scissor keeps it to the object.
 @vertex
 fn vs_resolve(@builtin(vertex_index) k: u32) -> ResolveIn {
     let corner = vec2<f32>(f32((k << 1u) & 2u), f32(k & 2u));
