@@ -178,9 +178,10 @@ pub fn teapot(level: u32) -> Mesh {
 
 /// The teapot's outline mesh at `level`: each patch cut along u and along v only as finely as
 /// that direction's own curvature asks, so that no chord lies farther from the surface than
-/// the uniform grid's worst chord sag at `level` ([`outline_grids`]). For shading that does not come from the triangles
-/// (exact normals per fragment), where they carry only the outline and the depth. The
-/// triangles that test the body in front of them come last ([`join_indices`]).
+/// the uniform grid's worst chord sag at `level` ([`outline_grids`]). For shading that does
+/// not come from the triangles (exact normals per fragment), where they carry only the
+/// outline and the depth. The triangles that test the body in front of them come last
+/// ([`join_indices`]).
 #[must_use]
 pub fn teapot_outline(level: u32) -> Mesh {
     let mut mesh = teapot_with_grids(&outline_grids(level.max(1)));
@@ -192,9 +193,9 @@ pub fn teapot_outline(level: u32) -> Mesh {
 /// sag the level-of-detail rule allows there, S (8 / level)², S being the uniform grid's
 /// largest sag at 8 ([`teapot_chord_sag`]; sag falls as 1/n²). A chord's sag here is its
 /// distance across the surface ([`mesh_surface_distance`]; below level 9 also its seeds'
-/// distance, see `SURFACE_DISTANCE_LEVEL`), which is what moves the outline:
-/// where the patch's parameters run unevenly (the lid's knob, the bottom's rim), the patch
-/// point at a chord point's (u, v) lies mostly beside it, and counting that, as
+/// distance, see `SURFACE_DISTANCE_LEVEL`), which is what moves the outline: where the
+/// patch's parameters run unevenly (the lid's knob, the bottom's rim), the patch point at a
+/// chord point's (u, v) lies mostly beside it, and counting that, as
 /// [`mesh_chord_sag`] does, cut those patches about twice as finely as the outline needs
 /// (and, through the edges they share, the rings of the body). Each direction starts at
 /// ⌈level √(s / S)⌉ for its own chords' sag s at 8 segments, and the direction whose chords
