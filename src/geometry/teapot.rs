@@ -282,7 +282,10 @@ fn direction_sag(patch: &BicubicPatch, direction: usize, segments: u32, seeds: b
             Vec2::new(across, t)
         }
     };
-    let at = |t: f32, across: f32| patch.evaluate(uv(t, across).x, uv(t, across).y).p;
+    let at = |t: f32, across: f32| {
+        let point = uv(t, across);
+        patch.evaluate(point.x, point.y).p
+    };
     let mut sag = 0.0f32;
     for line in 0..=16 {
         let across = line as f32 / 16.0;
@@ -389,7 +392,9 @@ pub fn teapot_chord_sag(level: u32) -> f32 {
 /// Newton steps start from.
 #[must_use]
 pub fn mesh_chord_sag(mesh: &Mesh) -> f32 {
-    largest_over_chords(mesh, |patch, uv, chord| (patch.evaluate(uv.x, uv.y).p - chord).length())
+    largest_over_chords(mesh, &CHORD_POINTS, |patch, uv, chord| {
+        (patch.evaluate(uv.x, uv.y).p - chord).length()
+    })
 }
 
 /// The largest distance of a teapot `mesh`'s chords across the surface, at the same points as
@@ -397,14 +402,22 @@ pub fn mesh_chord_sag(mesh: &Mesh) -> f32 {
 /// surface's.
 #[must_use]
 pub fn mesh_surface_distance(mesh: &Mesh) -> f32 {
-    largest_over_chords(mesh, distance_across)
+    largest_over_chords(mesh, &CHORD_POINTS, distance_across)
 }
 
-/// The largest `distance(patch, (u, v), chord point)` over each triangle's centroid and edge
-/// midpoints, with (u, v) interpolated as the chord point is.
-fn largest_over_chords(mesh: &Mesh, distance: impl Fn(&BicubicPatch, Vec2, Vec3) -> f32) -> f32 {
+/// Where the chord sags are measured on each triangle, as weights of its corners: the centroid
+/// and the edge midpoints.
+const CHORD_POINTS: [[f32; 3]; 4] = [[1.0, 1.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0]];
+
+/// The largest `distance(patch, (u, v), chord point)` over the points of each triangle of a
+/// teapot `mesh` that `weights` (of its corners) name, with (u, v) interpolated as the chord
+/// point is.
+pub(super) fn largest_over_chords(
+    mesh: &Mesh,
+    weights: &[[f32; 3]],
+    distance: impl Fn(&BicubicPatch, Vec2, Vec3) -> f32,
+) -> f32 {
     let patches = teapot_patches();
-    let weights = [[1.0, 1.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0]];
     let mut largest = 0.0f32;
     for t in mesh.indices.chunks_exact(3) {
         let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);

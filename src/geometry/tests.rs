@@ -583,7 +583,6 @@ fn outline_mesh_sags_no_more_than_the_uniform_grid_with_fewer_triangles() {
 /// nearest point of its patch, found by Gauss-Newton steps on |p(u, v) − point|² from the
 /// interpolated (u, v).
 fn nearest_surface_distance(mesh: &Mesh) -> f32 {
-    let patches = teapot_patches();
     let weights = [
         [1.0, 1.0, 1.0],
         [1.0, 1.0, 0.0],
@@ -599,31 +598,22 @@ fn nearest_surface_distance(mesh: &Mesh) -> f32 {
         [3.0, 0.0, 1.0],
         [1.0, 0.0, 3.0],
     ];
-    let mut largest = 0.0f32;
-    for t in mesh.indices.chunks_exact(3) {
-        let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
-        for w in weights {
-            let total = w[0] + w[1] + w[2];
-            let blend = |v: &[Vec3]| (w[0] * v[a] + w[1] * v[b] + w[2] * v[c]) / total;
-            let (point, surface) = (blend(&mesh.positions), blend(&mesh.surface));
-            let patch = &patches[surface.z.round() as usize];
-            let mut uv = glam::Vec2::new(surface.x, surface.y);
-            for _ in 0..8 {
-                let e = patch.evaluate(uv.x, uv.y);
-                let r = e.p - point;
-                let (a11, a12, a22) = (e.du.dot(e.du), e.du.dot(e.dv), e.dv.dot(e.dv));
-                let det = a11 * a22 - a12 * a12;
-                if det.abs() < 1e-12 {
-                    break;
-                }
-                let (b1, b2) = (-r.dot(e.du), -r.dot(e.dv));
-                let step = glam::Vec2::new(b1 * a22 - b2 * a12, a11 * b2 - a12 * b1) / det;
-                uv = (uv + step).clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
+    teapot::largest_over_chords(mesh, &weights, |patch, seed, point| {
+        let mut uv = seed;
+        for _ in 0..8 {
+            let e = patch.evaluate(uv.x, uv.y);
+            let r = e.p - point;
+            let (a11, a12, a22) = (e.du.dot(e.du), e.du.dot(e.dv), e.dv.dot(e.dv));
+            let det = a11 * a22 - a12 * a12;
+            if det.abs() < 1e-12 {
+                break;
             }
-            largest = largest.max((patch.evaluate(uv.x, uv.y).p - point).length());
+            let (b1, b2) = (-r.dot(e.du), -r.dot(e.dv));
+            let step = glam::Vec2::new(b1 * a22 - b2 * a12, a11 * b2 - a12 * b1) / det;
+            uv = (uv + step).clamp(glam::Vec2::ZERO, glam::Vec2::ONE);
         }
-    }
-    largest
+        (patch.evaluate(uv.x, uv.y).p - point).length()
+    })
 }
 
 /// Total length of the edges that only one triangle uses, with vertices matched by position.

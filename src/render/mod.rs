@@ -232,8 +232,8 @@ impl ExactSurface {
     /// with the patch normal at the interpolated (u, v) (so no renderer needs the interpolated
     /// normal: the GPU's deferred teapot does not keep it); `None` where the fragment is
     /// hidden, a point of a join triangle (`on_join`: in [`DrawObject::join`], the only ones
-    /// the GPU tests) with the body in front of it. See [`sphere_fragment_point`], [`exact_patch_point`] and
-    /// [`body_point_in_front`].
+    /// the GPU tests) with the body in front of it. See [`sphere_fragment_point`],
+    /// [`exact_patch_point`] and [`body_point_in_front`].
     #[must_use]
     pub fn point(&self, view: &View, chord: Vec3, surface: Vec3, on_join: bool) -> Option<(Vec3, Vec3)> {
         let o = self.object_from_world.transform_point3(chord);
