@@ -14,7 +14,7 @@ use shading_explorer::render::cpu::{FrameBuffer, SphereMode, render as cpu_rende
 use shading_explorer::render::gpu::compute::ExactCase;
 use shading_explorer::render::gpu::compute::{Evaluator, eval_shader_source};
 use shading_explorer::render::gpu::layout::{GpuFlags, GpuFrame, GpuLight, GpuMaterial, GpuObject};
-use shading_explorer::render::gpu::{GpuContext, LightingSpecialization, Offscreen, mesh_shader_source};
+use shading_explorer::render::gpu::{GpuContext, GpuError, LightingSpecialization, Offscreen, mesh_shader_source};
 use shading_explorer::scene::{
     self, LightSpec, MaterialSpec, ObjectSpec, Scene, ShadingFrequency, Shape, Tessellation,
 };
@@ -1105,4 +1105,23 @@ fn deferred_and_forward_exact_teapots_match_the_cpu() {
     }
     assert!(inside > 2_000, "{inside} pixels inside the teapot");
     assert!(worst <= 2, "the forward (MSAA) teapot is off by {worst}/255 inside");
+}
+
+#[test]
+fn a_picture_over_the_largest_texture_is_refused_and_the_renderer_still_draws() {
+    let Some(mut gpu) = gpu(Offscreen::new) else { return };
+    let limit = gpu.context.max_side();
+    let scene = Scene::default();
+    match gpu.render(&scene, limit + 1, 4) {
+        Err(GpuError::TooLarge {
+            width,
+            height,
+            limit: said,
+        }) => {
+            assert_eq!((width, height, said), (limit + 1, 4, limit));
+        }
+        other => panic!("expected TooLarge, got {:?}", other.map(|image| image.dimensions())),
+    }
+    let image = gpu.render(&scene, 16, 12).expect("a small picture after the refusal");
+    assert_eq!(image.dimensions(), (16, 12));
 }

@@ -69,6 +69,8 @@ struct Shared {
 pub struct Drawer {
     shared: Arc<Shared>,
     thread: Option<JoinHandle<()>>,
+    /// The largest picture side its device draws.
+    max_side: u32,
 }
 
 impl Drawer {
@@ -77,6 +79,7 @@ impl Drawer {
     #[must_use]
     pub fn spawn(name: &str, context: GpuContext, repaint: egui::Context) -> Self {
         let shared = Arc::new(Shared::default());
+        let max_side = context.max_side();
         let thread = {
             let shared = Arc::clone(&shared);
             std::thread::Builder::new()
@@ -84,7 +87,17 @@ impl Drawer {
                 .spawn(move || draw_loop(&shared, &context, &repaint))
                 .ok()
         };
-        Self { shared, thread }
+        Self {
+            shared,
+            thread,
+            max_side,
+        }
+    }
+
+    /// The largest picture side the thread's device draws, in pixels.
+    #[must_use]
+    pub fn max_side(&self) -> u32 {
+        self.max_side
     }
 
     /// Asks for `request`, replacing one not yet begun.

@@ -247,23 +247,24 @@ impl Viewport {
 
     /// Shows the viewport; edits `scene.camera` when the user orbits or zooms.
     pub fn ui(&mut self, ui: &mut egui::Ui, scene: &mut Scene, drawn: &Arc<Scene>, home: &Camera) {
+        // The view takes the panel's width as it is before the status line: a line that
+        // widened the panel with its text would change the view's size with every picture,
+        // and a view whose size keeps changing never counts as still.
+        let width = ui.available_width();
         ui.horizontal(|ui| {
-            ui.label(self.label());
             if ui.button("Reset view").clicked() {
                 scene.camera = *home;
             }
             ui.checkbox(&mut self.msaa, "MSAA")
                 .on_hover_text("4x multisampling for the still frame (never while dragging)");
+            ui.add(egui::Label::new(self.label()).truncate());
         });
-        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+        let (rect, response) =
+            ui.allocate_exact_size(egui::vec2(width, ui.available_height()), egui::Sense::click_and_drag());
         let pixels = rect.size() * ui.ctx().pixels_per_point();
+        let size = [pixels.x.round().max(1.0) as u32, pixels.y.round().max(1.0) as u32];
         self.rect = Some(rect);
-        let view = self.view.insert(crate::render::View::new(
-            drawn,
-            pixels.x.max(1.0) as u32,
-            pixels.y.max(1.0) as u32,
-        ));
-        let view = *view;
+        let view = *self.view.insert(crate::render::View::new(drawn, size[0], size[1]));
         if response.drag_started() {
             self.dragged_light = ui
                 .input(|i| i.pointer.press_origin())
@@ -299,7 +300,6 @@ impl Viewport {
                 }
             });
         }
-        let size = [pixels.x.round().max(1.0) as u32, pixels.y.round().max(1.0) as u32];
         let pointer_down = ui.input(|i| i.pointer.any_down());
         self.schedule(ui.ctx(), drawn, size, pointer_down);
         if let Some((file, start)) = &mut self.log {
@@ -392,8 +392,16 @@ impl Viewport {
                 self.updates.len(),
                 100.0 * self.shown_scale()
             ),
-            Some(Quality::Full) if self.msaa => "full frame, MSAA".to_owned(),
-            Some(Quality::Full) => "full frame".to_owned(),
+            Some(Quality::Full) => {
+                let msaa = if self.msaa { ", MSAA" } else { "" };
+                match self.picture.as_ref().map(|p| p.size) {
+                    Some([w, h]) if self.shown_scale() < 1.0 => format!(
+                        "full frame{msaa} at {w}x{h}, scaled up: the GPU draws no side over {} pixels",
+                        self.draft.max_side().min(self.full.max_side())
+                    ),
+                    _ => format!("full frame{msaa}"),
+                }
+            }
             None => "drawing…".to_owned(),
         };
         format!(
@@ -433,13 +441,14 @@ impl Viewport {
             .shown
             .as_ref()
             .is_some_and(|s| Arc::ptr_eq(&s.scene, scene) && s.size == size);
-        let scale = self.draft_cost.map_or(1.0, |cost| draft_scale(cost, size));
+        let fitted = fit_side(size, self.draft.max_side().min(self.full.max_side()));
+        let scale = self.draft_cost.map_or(1.0, |cost| draft_scale(cost, fitted));
         let asked_draft = self
             .asked_draft
             .as_ref()
             .is_some_and(|(s, sz, asked)| Arc::ptr_eq(s, scene) && *sz == size && *asked == scale);
         if !current && !asked_draft {
-            let draft = draft_size(size, scale);
+            let draft = draft_size(fitted, scale);
             self.sequence += 1;
             self.draft.request(Request {
                 quality: Quality::Draft,
@@ -465,14 +474,14 @@ impl Viewport {
                 viewport: size,
                 sequence: self.sequence,
                 scene: Arc::clone(scene),
-                size,
+                size: fitted,
                 samples: self.full_samples(),
                 truth: false,
             });
             self.asked_full = Some((Arc::clone(scene), size, self.msaa));
         }
         if full_shown {
-            self.warm_drafts(scene, size);
+            self.warm_drafts(scene, size, fitted);
         }
         if !still {
             ctx.request_repaint_after(SETTLE.saturating_sub(now - self.changed_at) + Duration::from_millis(5));
@@ -485,7 +494,7 @@ impl Viewport {
     /// below, each a pipeline of its own (`render::teapot_newton_steps`), and building the
     /// other at the plate's first drag showed its first draft 0.4–0.5 s late (an empty Mesa
     /// shader cache).
-    fn warm_drafts(&mut self, scene: &Arc<Scene>, size: [u32; 2]) {
+    fn warm_drafts(&mut self, scene: &Arc<Scene>, size: [u32; 2], fitted: [u32; 2]) {
         let lighting = LightingSpecialization::of(scene);
         if self.warmed == Some(lighting) {
             return;
@@ -496,7 +505,7 @@ impl Viewport {
             viewport: size,
             sequence: self.sequence,
             scene: Arc::clone(scene),
-            size: draft_size(size, MIN_DRAFT_SCALE),
+            size: draft_size(fitted, MIN_DRAFT_SCALE),
             samples: 1,
             truth: false,
         });
@@ -576,6 +585,17 @@ fn draft_size(size: [u32; 2], scale: f32) -> [u32; 2] {
     size.map(|side| ((side as f32 * scale).round() as u32).max(1))
 }
 
+/// `size` shrunk, keeping its shape, until no side is over `limit` (the device's largest
+/// texture), at least one pixel a side.
+fn fit_side(size: [u32; 2], limit: u32) -> [u32; 2] {
+    let longest = size[0].max(size[1]);
+    if longest <= limit {
+        return size;
+    }
+    let scale = f64::from(limit) / f64::from(longest);
+    size.map(|side| ((f64::from(side) * scale).floor() as u32).clamp(1, limit))
+}
+
 /// The fraction of a viewport of `viewport` pixels a draft is drawn at so that, at `ms_per_pixel`,
 /// it takes at most [`DRAFT_BUDGET_MS`]: a multiple of [`DRAFT_SCALE_STEP`] between
 /// [`MIN_DRAFT_SCALE`] and 1.
@@ -624,6 +644,15 @@ mod tests {
             quality,
             sequence,
         }
+    }
+
+    #[test]
+    fn a_viewport_over_the_device_limit_is_drawn_at_its_shape_within_it() {
+        assert_eq!(fit_side([1280, 800], 8192), [1280, 800], "within the limit");
+        assert_eq!(fit_side([8192, 100], 8192), [8192, 100], "at the limit");
+        assert_eq!(fit_side([8700, 800], 8192), [8192, 753], "800 · 8192/8700 = 753.2");
+        assert_eq!(fit_side([17000, 17000], 8192), [8192, 8192]);
+        assert_eq!(fit_side([100_000, 1], 8192), [8192, 1], "never below one pixel");
     }
 
     #[test]

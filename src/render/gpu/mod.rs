@@ -108,6 +108,16 @@ pub enum GpuError {
     /// Reading the rendered image back failed.
     #[error("reading the image back from the GPU failed: {0}")]
     Readback(String),
+    /// An image side over the device's largest texture.
+    #[error("{width}x{height} is larger than this GPU draws: its largest texture side is {limit} pixels")]
+    TooLarge {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+        /// The device's `max_texture_dimension_2d`.
+        limit: u32,
+    },
 }
 
 /// A headless device and queue, with the adapter's description.
@@ -122,6 +132,12 @@ pub struct GpuContext {
 }
 
 impl GpuContext {
+    /// The largest texture side the device draws, in pixels.
+    #[must_use]
+    pub fn max_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
+
     /// Opens the default adapter without a window (honours `WGPU_BACKEND`).
     pub fn new() -> Result<Self, GpuError> {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());

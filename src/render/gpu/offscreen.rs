@@ -146,8 +146,13 @@ impl Offscreen {
         self.submit(scene, width, height, false)
     }
 
-    /// Draws one frame and reads it back as an image.
+    /// Draws one frame and reads it back as an image; a side over the device's largest texture
+    /// is refused (wgpu would end the thread at the texture's creation).
     pub fn render(&mut self, scene: &Scene, width: u32, height: u32) -> Result<image::RgbaImage, GpuError> {
+        let limit = self.context.max_side();
+        if width > limit || height > limit {
+            return Err(GpuError::TooLarge { width, height, limit });
+        }
         self.submit(scene, width, height, true);
         let target = self.target.as_ref().expect("submit made the target");
         let mut pixels = Vec::with_capacity((4 * width * height) as usize);
