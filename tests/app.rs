@@ -419,6 +419,7 @@ fn the_hedgehog_colours_quills_by_their_error_and_rings_the_poles() {
     harness.get_by_label("raw formula").click();
     harness.run();
     let raw = harness.render().expect("the harness renders");
+    keep_screenshot(&raw, "app-hedgehog-raw.png");
     let magenta = raw
         .pixels()
         .zip(before.pixels())
@@ -804,7 +805,7 @@ fn undo_and_redo_step_through_edits_and_a_drag_is_one_step() {
 }
 
 #[test]
-fn shortcuts_switch_the_model_and_shading_hide_the_panel_and_open_help() {
+fn shortcuts_switch_the_model_and_shading_hide_the_panel_present_and_open_help() {
     use egui::Key;
     use shading_explorer::scene::ShadingFrequency;
     let Some(mut harness) = harness() else { return };
@@ -842,6 +843,13 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_and_open_help() {
         harness.query_by_label("Scene file").is_none(),
         "no panel while presenting"
     );
+    harness.get_by_label_contains("Blinn (modified Phong) · β = ");
+    harness.key_press(Key::P);
+    harness.step();
+    harness.get_by_label("Scene file");
+    harness.key_press(Key::P);
+    harness.step();
+    assert!(harness.query_by_label("Scene file").is_none(), "P hides it again");
     settle(&mut harness);
     keep_screenshot(&harness.render().expect("the harness renders"), "app-presentation.png");
     harness.key_press(Key::F11);
@@ -849,6 +857,16 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_and_open_help() {
     assert_eq!(harness.ctx.zoom_factor(), 1.0);
     assert_eq!(harness.ctx.theme(), egui::Theme::Dark);
     harness.get_by_label("Scene file");
+    assert!(
+        harness
+            .query_by_label_contains("Blinn (modified Phong) · β = ")
+            .is_none(),
+        "the caption is a switch outside presentation mode"
+    );
+    harness.get_by_label("caption").click();
+    harness.step();
+    harness.step();
+    harness.get_by_label_contains("Blinn (modified Phong) · β = ");
 }
 
 /// A file dropped on the window, as egui-winit hands it over.

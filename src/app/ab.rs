@@ -6,10 +6,14 @@
 use std::sync::Arc;
 
 use super::drawer::{Drawer, Quality, Request};
+use super::overlay::{self, Palette};
 use super::viewport::Viewport;
 use crate::analysis::error::{HEAT_BINS, difference_steps, heat_label};
 use crate::scene::{Scene, ShadingFrequency};
 use crate::shading::Model;
+
+/// Size of the A/B view's labels, in points.
+const LABEL_TEXT: f32 = 15.0;
 
 /// What B is.
 #[derive(Clone, Debug, PartialEq)]
@@ -225,7 +229,7 @@ impl AbView {
         self.request(ui.ctx(), viewport, &b, size);
         self.receive(ui.ctx());
         let painter = ui.painter().with_clip_rect(rect);
-        let font = egui::FontId::proportional(14.0);
+        let palette = Palette::current(ui.ctx());
         let note = if self.current(a) { "" } else { " (drawing…)" };
         let b_label = match self.source {
             BSource::Snapshot(_) => format!("snapshot, {}{note}", describe(&b)),
@@ -233,15 +237,19 @@ impl AbView {
             _ => format!("{}{note}", describe(&b)),
         };
         match self.mode {
-            AbMode::Wipe => self.paint_wipe(ui, rect, &describe(a), &b_label),
+            AbMode::Wipe => self.paint_wipe(ui, &palette, rect, &describe(a), &b_label),
             AbMode::Difference => {
-                self.paint_heat(ui.ctx(), &painter, rect, viewport, a);
-                painter.text(
-                    rect.left_top() + egui::vec2(8.0, 8.0),
+                self.paint_heat(ui.ctx(), &painter, &palette, rect, viewport, a);
+                let title = format!("|A - B|: A {} against B {b_label}", describe(a));
+                let at = rect.left_top() + egui::vec2(8.0, 8.0);
+                overlay::label(
+                    &painter,
+                    &palette,
+                    at,
                     egui::Align2::LEFT_TOP,
-                    format!("|A - B|: A {} against B {b_label}", describe(a)),
-                    font,
-                    egui::Color32::WHITE,
+                    title,
+                    LABEL_TEXT,
+                    palette.ink,
                 );
             }
             AbMode::Off => {}
@@ -294,7 +302,7 @@ impl AbView {
     }
 
     /// B right of the wipe, the line and its handle (dragging it moves the wipe), and labels.
-    fn paint_wipe(&mut self, ui: &mut egui::Ui, rect: egui::Rect, a: &str, b: &str) {
+    fn paint_wipe(&mut self, ui: &mut egui::Ui, palette: &Palette, rect: egui::Rect, a: &str, b: &str) {
         let x = rect.min.x + self.wipe.clamp(0.0, 1.0) * rect.width();
         let painter = ui.painter().with_clip_rect(rect);
         if let Some(texture) = &self.texture {
@@ -311,31 +319,35 @@ impl AbView {
         {
             self.wipe = ((at.x - rect.min.x) / rect.width()).clamp(0.0, 1.0);
         }
-        painter.line_segment(
+        let top = rect.min.y + 8.0;
+        overlay::line(
+            &painter,
+            palette,
             [egui::pos2(x, rect.min.y), egui::pos2(x, rect.max.y)],
-            egui::Stroke::new(2.0, egui::Color32::WHITE),
+            2.0,
+            palette.ink,
         );
-        painter.circle(
-            egui::pos2(x, rect.center().y),
-            8.0,
-            egui::Color32::from_gray(40),
-            egui::Stroke::new(2.0, egui::Color32::WHITE),
-        );
-        let font = egui::FontId::proportional(14.0);
-        let white = egui::Color32::WHITE;
-        painter.text(
-            egui::pos2(x - 8.0, rect.min.y + 8.0),
-            egui::Align2::RIGHT_TOP,
+        let handle = egui::pos2(x, rect.center().y);
+        painter.circle_filled(handle, 8.0, palette.plate);
+        overlay::ring(&painter, palette, handle, 8.0, 2.0, palette.ink);
+        let (left, right) = (egui::Align2::RIGHT_TOP, egui::Align2::LEFT_TOP);
+        overlay::label(
+            &painter,
+            palette,
+            egui::pos2(x - 8.0, top),
+            left,
             format!("A: {a}"),
-            font.clone(),
-            white,
+            LABEL_TEXT,
+            palette.ink,
         );
-        painter.text(
-            egui::pos2(x + 8.0, rect.min.y + 8.0),
-            egui::Align2::LEFT_TOP,
+        overlay::label(
+            &painter,
+            palette,
+            egui::pos2(x + 8.0, top),
+            right,
             format!("B: {b}"),
-            font,
-            white,
+            LABEL_TEXT,
+            palette.ink,
         );
     }
 
@@ -345,6 +357,7 @@ impl AbView {
         &mut self,
         ctx: &egui::Context,
         painter: &egui::Painter,
+        palette: &Palette,
         rect: egui::Rect,
         viewport: &Viewport,
         a: &Arc<Scene>,
@@ -372,38 +385,38 @@ impl AbView {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
             painter.image(texture.id(), rect, uv, egui::Color32::WHITE);
         }
-        heat_legend(painter, rect);
+        heat_legend(painter, palette, rect);
     }
 }
 
-/// The heat map's legend in the view's lower left corner: one swatch per bin.
-fn heat_legend(painter: &egui::Painter, rect: egui::Rect) {
-    let font = egui::FontId::proportional(13.0);
-    let mut at = rect.left_bottom() + egui::vec2(10.0, -24.0);
-    painter.text(
-        at + egui::vec2(0.0, -6.0),
-        egui::Align2::LEFT_BOTTOM,
-        "difference in 8-bit steps (1/255)",
-        font.clone(),
-        egui::Color32::WHITE,
-    );
+/// The heat map's legend in the view's lower left corner, on a plate: one swatch per bin.
+fn heat_legend(painter: &egui::Painter, palette: &Palette, rect: egui::Rect) {
+    let font = egui::FontId::proportional(LABEL_TEXT - 1.0);
+    let row = 1.4 * LABEL_TEXT;
+    let origin = rect.left_bottom() + egui::vec2(14.0, -(2.0 * row + 10.0));
+    // The swatches' row first, to learn how wide the plate must be.
+    let mut shapes = Vec::new();
+    let mut x = origin.x;
     for (k, &(from, _)) in HEAT_BINS.iter().enumerate() {
-        let label = heat_label(k);
-        let swatch = egui::Rect::from_min_size(at, egui::vec2(14.0, 14.0));
-        painter.rect_filled(swatch, 0.0, heat_color(from));
+        let swatch = egui::Rect::from_min_size(egui::pos2(x, origin.y + row), egui::vec2(14.0, 14.0));
+        let galley = painter.layout_no_wrap(heat_label(k), font.clone(), palette.ink);
+        let text_at = egui::pos2(swatch.max.x + 4.0, swatch.center().y - 0.5 * galley.size().y);
+        x = text_at.x + galley.size().x + 12.0;
+        shapes.push((swatch, heat_color(from), text_at, galley));
+    }
+    let title = painter.layout_no_wrap("difference in 8-bit steps (1/255)".to_owned(), font, palette.ink);
+    let width = (x - origin.x).max(title.size().x);
+    let plate = egui::Rect::from_min_size(origin, egui::vec2(width, 2.0 * row)).expand(6.0);
+    painter.rect_filled(plate, 3.0, palette.plate);
+    painter.galley(origin, title, palette.ink);
+    for (swatch, color, text_at, galley) in shapes {
+        painter.rect_filled(swatch, 0.0, color);
         painter.rect_stroke(
             swatch,
             0.0,
-            egui::Stroke::new(1.0, egui::Color32::GRAY),
+            egui::Stroke::new(1.0, palette.ink),
             egui::StrokeKind::Inside,
         );
-        let end = painter.text(
-            at + egui::vec2(18.0, 7.0),
-            egui::Align2::LEFT_CENTER,
-            label,
-            font.clone(),
-            egui::Color32::WHITE,
-        );
-        at.x = end.max.x + 12.0;
+        painter.galley(text_at, galley, palette.ink);
     }
 }

@@ -190,7 +190,7 @@ pub fn help_lines() -> Vec<String> {
         Action::SwitchShading => "switch per vertex / per fragment",
         Action::Screenshot => "screenshot to the panel's path",
         Action::TogglePanel => "hide or show the panel",
-        Action::Presentation => "presentation mode: large UI, light theme, no panel",
+        Action::Presentation => "presentation mode: large UI, light theme, caption, panel hidden (P shows it)",
         Action::Help => "this window",
     };
     let mut lines: Vec<String> = SHORTCUTS

@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 
+use super::overlay::{self, Palette};
 use super::viewport::Viewport;
 use crate::analysis::hedgehog::{Quill, hedgehog};
 use crate::render::tessellation_level;
@@ -25,22 +26,6 @@ pub struct HedgehogView {
     pub raw: bool,
     cache: Option<(ObjectSpec, u32, Vec<Quill>)>,
 }
-
-/// Colour of a quill `error_deg` off the exact normal: green at 0, yellow at half the full
-/// scale, red from [`FULL_SCALE_DEG`] on.
-#[must_use]
-pub fn error_color(error_deg: f32) -> egui::Color32 {
-    let t = (error_deg / FULL_SCALE_DEG).clamp(0.0, 1.0);
-    let (r, g) = if t < 0.5 {
-        (2.0 * t, 1.0)
-    } else {
-        (1.0, 2.0 * (1.0 - t))
-    };
-    egui::Color32::from_rgb((60.0 + 195.0 * r) as u8, (60.0 + 170.0 * g) as u8, 60)
-}
-
-/// Colour of the raw formula's direction at a degenerate point.
-const RAW_COLOR: egui::Color32 = egui::Color32::from_rgb(255, 80, 255);
 
 impl HedgehogView {
     /// The quills of `object` at `level`, the level the renderer draws it at in the viewport
@@ -66,9 +51,13 @@ impl HedgehogView {
         let raw = self.raw;
         let quills = self.quills(&scene.objects[index], tessellation_level(scene, index, &view));
         let painter = ctx.layer_painter(egui::LayerId::background()).with_clip_rect(rect);
+        let palette = Palette::current(ctx);
         let stride = quills.len().div_ceil(MAX_QUILLS).max(1);
         let facing = |q: &Quill| view.ray_direction(q.position).dot(q.normal) < 0.0;
-        let mut flagged: Vec<egui::Pos2> = Vec::new();
+        // The degenerate points' marks go on after every quill: the many quills that share a
+        // pole would otherwise lay their halos over them.
+        let mut raws: Vec<[egui::Pos2; 2]> = Vec::new();
+        let mut flagged: Vec<(egui::Pos2, Vec3)> = Vec::new();
         for (k, q) in quills.iter().enumerate() {
             if !(facing(q) && (k % stride == 0 || q.raw.is_some())) {
                 continue;
@@ -77,7 +66,8 @@ impl HedgehogView {
                 continue;
             };
             if let Some(tip) = viewport.screen_position(q.position + length * q.normal) {
-                painter.line_segment([foot, tip], egui::Stroke::new(1.5, error_color(q.error_deg)));
+                let color = palette.on_scale(q.error_deg / FULL_SCALE_DEG);
+                overlay::line(&painter, &palette, [foot, tip], 1.5, color);
             }
             let Some(cross) = q.raw else { continue };
             if raw
@@ -85,26 +75,37 @@ impl HedgehogView {
                     .try_normalize()
                     .and_then(|d| viewport.screen_position(q.position + length * d))
             {
-                painter.line_segment([foot, tip], egui::Stroke::new(1.0, RAW_COLOR));
+                raws.push([foot, tip]);
             }
-            if flagged.iter().all(|p| p.distance(foot) > 3.0) {
-                flagged.push(foot);
-                painter.circle_stroke(foot, 6.0, egui::Stroke::new(2.0, egui::Color32::from_rgb(255, 150, 40)));
-                let text = if raw {
-                    raw_label(quills, q.position)
-                } else {
-                    "degenerate: limit normal".to_owned()
-                };
-                painter.text(
-                    foot + egui::vec2(8.0, -8.0),
-                    egui::Align2::LEFT_BOTTOM,
-                    text,
-                    egui::FontId::proportional(13.0),
-                    egui::Color32::from_rgb(255, 150, 40),
-                );
+            if flagged.iter().all(|(p, _)| p.distance(foot) > 3.0) {
+                flagged.push((foot, q.position));
             }
         }
-        legend(&painter, rect);
+        // The labels' plates first, so that the raw directions they meet stay on top.
+        for &(foot, position) in &flagged {
+            let text = if raw {
+                raw_label(quills, position)
+            } else {
+                "degenerate: limit normal".to_owned()
+            };
+            let at = foot + egui::vec2(8.0, -8.0);
+            overlay::label(
+                &painter,
+                &palette,
+                at,
+                egui::Align2::LEFT_BOTTOM,
+                text,
+                14.0,
+                palette.flag,
+            );
+        }
+        for points in raws {
+            overlay::line(&painter, &palette, points, 2.5, palette.raw);
+        }
+        for (foot, _) in flagged {
+            overlay::ring(&painter, &palette, foot, 6.0, 2.0, palette.flag);
+        }
+        legend(&painter, &palette, rect);
     }
 }
 
@@ -124,40 +125,46 @@ fn raw_label(quills: &[Quill], at: Vec3) -> String {
     }
 }
 
-/// The colour scale in the view's lower left corner.
-fn legend(painter: &egui::Painter, rect: egui::Rect) {
-    let origin = rect.left_bottom() + egui::vec2(12.0, -14.0);
+/// The colour scale in the view's lower left corner, on a plate.
+fn legend(painter: &egui::Painter, palette: &Palette, rect: egui::Rect) {
+    let (width, height, size) = (140.0, 12.0, 14.0);
+    let row = 1.4 * size;
+    let plate = egui::Rect::from_min_size(
+        rect.left_bottom() + egui::vec2(8.0, -(2.0 * row + height + 14.0)),
+        egui::vec2(width + 12.0, 2.0 * row + height + 6.0),
+    );
+    painter.rect_filled(plate, 3.0, palette.plate);
+    let origin = plate.left_top() + egui::vec2(6.0, 3.0);
+    let font = egui::FontId::proportional(size);
+    painter.text(
+        origin,
+        egui::Align2::LEFT_TOP,
+        "normal error vs exact",
+        font.clone(),
+        palette.ink,
+    );
     let steps = 20;
-    let width = 120.0;
     for k in 0..steps {
         let x = origin.x + width * k as f32 / steps as f32;
         let cell = egui::Rect::from_min_size(
-            egui::pos2(x, origin.y - 10.0),
-            egui::vec2(width / steps as f32 + 0.5, 10.0),
+            egui::pos2(x, origin.y + row),
+            egui::vec2(width / steps as f32 + 0.5, height),
         );
-        painter.rect_filled(cell, 0.0, error_color(FULL_SCALE_DEG * (k as f32 + 0.5) / steps as f32));
+        painter.rect_filled(cell, 0.0, palette.on_scale((k as f32 + 0.5) / steps as f32));
     }
-    let font = egui::FontId::proportional(13.0);
-    let white = egui::Color32::WHITE;
+    let below = origin.y + row + height + 2.0;
     painter.text(
-        origin + egui::vec2(0.0, -12.0),
-        egui::Align2::LEFT_BOTTOM,
-        "normal error vs exact",
-        font.clone(),
-        white,
-    );
-    painter.text(
-        origin + egui::vec2(0.0, 2.0),
+        egui::pos2(origin.x, below),
         egui::Align2::LEFT_TOP,
         "0°",
         font.clone(),
-        white,
+        palette.ink,
     );
     painter.text(
-        origin + egui::vec2(width, 2.0),
+        egui::pos2(origin.x + width, below),
         egui::Align2::RIGHT_TOP,
         format!(">= {FULL_SCALE_DEG}°"),
         font,
-        white,
+        palette.ink,
     );
 }

@@ -7,7 +7,7 @@ use glam::Vec3;
 use crate::shading::{Breakdown, Convention, Light, LightKind, LightTerms, Material, Model};
 
 /// A value with 4 significant digits at most, without trailing zeros (0.04, 0.7416, 51.2).
-fn short(x: f32) -> String {
+pub fn short(x: f32) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
@@ -137,8 +137,8 @@ pub fn vectors(breakdown: &Breakdown) -> Vec<(VectorKind, String, Option<Vec3>)>
     out
 }
 
-/// Which of the lecture's vectors a row or an arrow shows (each has one colour, the same in the
-/// overlay and the inspector).
+/// Which of the lecture's vectors a row or an arrow shows (each has one colour of the theme's
+/// overlay palette, the same in the overlay and the inspector).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VectorKind {
     /// The normal n.
@@ -151,20 +151,6 @@ pub enum VectorKind {
     R,
     /// The halfway vector h.
     H,
-}
-
-impl VectorKind {
-    /// The colour of this vector's arrow and table row.
-    #[must_use]
-    pub fn color(self) -> egui::Color32 {
-        match self {
-            VectorKind::N => egui::Color32::WHITE,
-            VectorKind::V => egui::Color32::from_rgb(90, 220, 255),
-            VectorKind::L => egui::Color32::from_rgb(255, 220, 60),
-            VectorKind::R => egui::Color32::from_rgb(255, 110, 220),
-            VectorKind::H => egui::Color32::from_rgb(110, 240, 110),
-        }
-    }
 }
 
 /// A vector with 4 significant digits per component, or "undefined".

@@ -7,6 +7,7 @@ mod drawer;
 mod editing;
 mod hedgehog;
 mod inspector;
+mod overlay;
 mod panel;
 mod picture;
 mod saved;
@@ -15,8 +16,6 @@ mod viewport;
 
 use std::path::PathBuf;
 use std::sync::Arc;
-
-use glam::Vec3;
 
 use crate::scene::{self, Scene};
 pub use ab::{AbMode, AbView, BSource, b_scene};
@@ -114,8 +113,10 @@ pub struct ExplorerApp {
     pub dialogs_available: bool,
     /// Whether the side panel shows (P).
     pub panel_shown: bool,
-    /// Presentation mode (F11): large UI, light theme, no panel.
+    /// Presentation mode (F11): large UI, light theme, the caption, the panel hidden (P shows it).
     pub presentation: bool,
+    /// Whether the panel showed when presentation mode began (it shows again when it ends).
+    panel_before_presentation: bool,
     /// Whether the shortcuts window is open (F1).
     pub help_open: bool,
     /// Scene files last loaded or saved, newest first (kept in eframe's store).
@@ -255,6 +256,7 @@ impl ExplorerApp {
             dialogs_available: dialog::available(),
             panel_shown: true,
             presentation: false,
+            panel_before_presentation: true,
             help_open: false,
             recent: (!options.ephemeral)
                 .then(|| cc.storage.and_then(|s| s.get_string(RECENT_KEY)))
@@ -384,6 +386,13 @@ impl ExplorerApp {
             Action::TogglePanel => self.panel_shown = !self.panel_shown,
             Action::Presentation => {
                 self.presentation = !self.presentation;
+                // The panel hides for the room and comes back as it was; P shows it meanwhile.
+                if self.presentation {
+                    self.panel_before_presentation = self.panel_shown;
+                    self.panel_shown = false;
+                } else {
+                    self.panel_shown = self.panel_before_presentation;
+                }
                 editing::set_presentation(ctx, self.presentation);
             }
             Action::Help => self.help_open = !self.help_open,
@@ -566,6 +575,7 @@ impl ExplorerApp {
         if let Some(pos) = beside {
             window = window.default_pos(pos);
         }
+        let palette = overlay::Palette::current(ctx);
         window.show(ctx, |ui| {
             ui.label("The lighting model at the clicked point (click the view to move it)");
             egui::ScrollArea::vertical().show(ui, |ui| {
@@ -573,7 +583,7 @@ impl ExplorerApp {
                     ui.label(
                         egui::RichText::new(format!("{name} = {}", inspector::vector_text(vector)))
                             .monospace()
-                            .color(kind.color()),
+                            .color(palette.vector(kind)),
                     );
                 }
                 for line in table {
@@ -607,23 +617,34 @@ impl ExplorerApp {
                 .map_or(1.0, |o| o.transform().max_scale());
         // On the panels' layer, after the view's picture: under every window (the inspector).
         let painter = ctx.layer_painter(egui::LayerId::background()).with_clip_rect(rect);
-        let arrow = |direction: Option<Vec3>, name: &str, color: egui::Color32| {
-            let Some(tip) = direction.and_then(|d| viewport.screen_position(origin + length * d)) else {
-                return;
-            };
-            painter.arrow(at, tip - at, egui::Stroke::new(2.0, color));
-            painter.text(
-                tip,
-                egui::Align2::LEFT_BOTTOM,
-                name,
-                egui::FontId::proportional(15.0),
-                color,
-            );
-        };
-        painter.circle_filled(at, 4.0, egui::Color32::WHITE);
+        let palette = overlay::Palette::current(ctx);
+        let mut labels: Vec<egui::Rect> = Vec::new();
         for (kind, name, vector) in inspector::vectors(&inspection.breakdown) {
-            arrow(vector, &name, kind.color());
+            let Some(tip) = vector.and_then(|d| viewport.screen_position(origin + length * d)) else {
+                continue;
+            };
+            let color = palette.vector(kind);
+            if (tip - at).length() < HEAD_ON_POINTS {
+                // Seen along its own line: the drafting sign for a vector toward the viewer.
+                overlay::ring(&painter, &palette, at, 9.0, ARROW_WIDTH, color);
+                painter.circle_filled(at, 2.5, color);
+                let text = format!("{name} (toward you)");
+                place_label(
+                    &painter,
+                    &palette,
+                    &mut labels,
+                    at + egui::vec2(12.0, -12.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    &text,
+                    color,
+                );
+                continue;
+            }
+            overlay::arrow(&painter, &palette, at, tip, ARROW_WIDTH, color);
+            let (near, align) = overlay::beyond_tip(tip, tip - at);
+            place_label(&painter, &palette, &mut labels, near, align, &name, color);
         }
+        painter.circle_filled(at, 4.0, palette.ink);
         let first = inspection.breakdown.lights.first();
         if let Some(t) = first {
             let degrees = |cosine: Option<f32>| cosine.map(|c| c.clamp(-1.0, 1.0).acos().to_degrees());
@@ -631,15 +652,48 @@ impl ExplorerApp {
                 (Some(rv), Some(nh)) => format!("angle(r, v) = {rv:.1}°   angle(n, h) = {nh:.1}°"),
                 _ => "r or h undefined here".to_owned(),
             };
-            painter.text(
-                at + egui::vec2(10.0, 10.0),
+            let below = at + egui::vec2(12.0, 12.0);
+            place_label(
+                &painter,
+                &palette,
+                &mut labels,
+                below,
                 egui::Align2::LEFT_TOP,
-                text,
-                egui::FontId::proportional(14.0),
-                egui::Color32::WHITE,
+                &text,
+                palette.ink,
             );
         }
     }
+}
+
+/// Width of the diagram's arrows, in points (pixels at 1x; they scale with the UI zoom).
+const ARROW_WIDTH: f32 = 3.0;
+/// A vector whose projected arrow is shorter than this, in points, is drawn as seen head-on.
+const HEAD_ON_POINTS: f32 = 14.0;
+/// Size of the diagram's labels, in points.
+const DIAGRAM_TEXT: f32 = 17.0;
+
+/// Draws a diagram label at `at` by `align`, moved down past any label already placed that it
+/// would cover (l and h pointing the same way keep both names readable).
+fn place_label(
+    painter: &egui::Painter,
+    palette: &overlay::Palette,
+    placed: &mut Vec<egui::Rect>,
+    at: egui::Pos2,
+    align: egui::Align2,
+    text: &str,
+    color: egui::Color32,
+) {
+    let size = painter
+        .layout_no_wrap(text.to_owned(), egui::FontId::proportional(DIAGRAM_TEXT), color)
+        .size();
+    let mut at = at;
+    let mut rect = align.anchor_size(at, size).expand(3.0);
+    while let Some(covered) = placed.iter().find(|p| p.intersects(rect)) {
+        at.y += covered.max.y - rect.min.y + 1.0;
+        rect = align.anchor_size(at, size).expand(3.0);
+    }
+    placed.push(overlay::label(painter, palette, at, align, text, DIAGRAM_TEXT, color));
 }
 
 impl eframe::App for ExplorerApp {
@@ -661,7 +715,7 @@ impl eframe::App for ExplorerApp {
         // Neither panel is filled: the window's clear colour is the panel colour already, and
         // lavapipe would shade those pixels again (the view's panel under the picture, too).
         let unfilled = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
-        if self.panel_shown && !self.presentation {
+        if self.panel_shown {
             egui::Panel::left("parameters")
                 .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
                 .resizable(true)
@@ -681,6 +735,8 @@ impl eframe::App for ExplorerApp {
                 self.history.feed(ui.input(|i| i.time), &self.drawn);
                 match self.viewport.as_mut() {
                     Some(viewport) => {
+                        let caption = self.presentation || viewport.caption_switch;
+                        viewport.caption = caption.then(|| overlay::caption(&self.drawn, self.selected_object));
                         self.ab.controls(ui, &mut self.scene);
                         viewport.ui(ui, &mut self.scene, &self.drawn, &self.home_camera);
                         self.ab.ui(ui, viewport, &self.drawn);

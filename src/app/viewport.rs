@@ -94,6 +94,10 @@ pub struct Viewport {
     updates: VecDeque<Instant>,
     /// Draw the full-quality frame with 4x MSAA.
     pub msaa: bool,
+    /// The user's switch for the caption under the view (presentation mode shows it anyway).
+    pub caption_switch: bool,
+    /// The caption under the view this frame, if shown (the app sets it before [`Viewport::ui`]).
+    pub caption: Option<String>,
     /// Milliseconds the last picture took (drawn and read back) on its thread.
     pub frame_ms: f64,
     triangles: usize,
@@ -110,6 +114,20 @@ pub struct Viewport {
     dragged_light: Option<usize>,
     /// The last full-quality picture put on show, and its scene (the A/B view compares it).
     last_full: Option<(Arc<Scene>, Arc<egui::ColorImage>)>,
+}
+
+/// Size of the caption's text under the view, in points.
+const CAPTION_TEXT: f32 = 26.0;
+/// Height of the caption's band under the view, in points.
+const CAPTION_BAND: f32 = 1.5 * CAPTION_TEXT + 8.0;
+
+/// The caption `text` in large type, centred in `band` on the overlay's plate (cut with "…"
+/// where the view is too narrow for it).
+fn caption_band(ui: &mut egui::Ui, text: &str, band: egui::Rect) {
+    let palette = super::overlay::Palette::current(ui.ctx());
+    ui.painter().rect_filled(band, 0.0, palette.plate);
+    let caption = egui::RichText::new(text).size(CAPTION_TEXT).color(palette.ink);
+    ui.put(band, egui::Label::new(caption).truncate());
 }
 
 /// Radius of a point light's marker, in points.
@@ -150,6 +168,8 @@ impl Viewport {
             draft_cost: None,
             updates: VecDeque::new(),
             msaa: true,
+            caption_switch: false,
+            caption: None,
             frame_ms: 0.0,
             triangles: 0,
             inspected: None,
@@ -257,10 +277,22 @@ impl Viewport {
             }
             ui.checkbox(&mut self.msaa, "MSAA")
                 .on_hover_text("4x multisampling for the still frame (never while dragging)");
+            ui.checkbox(&mut self.caption_switch, "caption")
+                .on_hover_text("What is on show, in large type under the view (always on in presentation mode)");
             ui.add(egui::Label::new(self.label()).truncate());
         });
-        let (rect, response) =
-            ui.allocate_exact_size(egui::vec2(width, ui.available_height()), egui::Sense::click_and_drag());
+        let band = if self.caption.is_some() { CAPTION_BAND } else { 0.0 };
+        let (rect, response) = ui.allocate_exact_size(
+            egui::vec2(width, (ui.available_height() - band).max(1.0)),
+            egui::Sense::click_and_drag(),
+        );
+        if let Some(text) = &self.caption {
+            caption_band(
+                ui,
+                text,
+                egui::Rect::from_min_size(rect.left_bottom(), egui::vec2(width, band)),
+            );
+        }
         let pixels = rect.size() * ui.ctx().pixels_per_point();
         let size = [pixels.x.round().max(1.0) as u32, pixels.y.round().max(1.0) as u32];
         self.rect = Some(rect);
@@ -316,26 +348,27 @@ impl Viewport {
         self.light_markers(ui, drawn, rect);
     }
 
-    /// A marker at every point light in view, labelled with its index (drag one to move it).
+    /// A marker at every point light in view, filled with its diffuse colour and labelled with
+    /// its index (drag one to move it).
     fn light_markers(&self, ui: &egui::Ui, scene: &Scene, rect: egui::Rect) {
         let painter = ui.painter().with_clip_rect(rect);
+        let palette = super::overlay::Palette::current(ui.ctx());
         for (k, light) in scene.lights.iter().enumerate() {
             let Some(at) = light.position.and_then(|p| self.screen_position(p)) else {
                 continue;
             };
-            let color = egui::Color32::from_rgb(255, 220, 60);
-            painter.circle(
-                at,
-                LIGHT_MARKER_RADIUS,
-                color.gamma_multiply(0.4),
-                egui::Stroke::new(2.0, color),
-            );
-            painter.text(
-                at + egui::vec2(LIGHT_MARKER_RADIUS + 2.0, 0.0),
+            painter.circle_filled(at, LIGHT_MARKER_RADIUS, light_color(light.diffuse));
+            super::overlay::ring(&painter, &palette, at, LIGHT_MARKER_RADIUS, 2.0, palette.ink);
+            let beside = at + egui::vec2(LIGHT_MARKER_RADIUS + 5.0, 0.0);
+            let text = format!("light {k}");
+            super::overlay::label(
+                &painter,
+                &palette,
+                beside,
                 egui::Align2::LEFT_CENTER,
-                format!("light {k}"),
-                egui::FontId::proportional(13.0),
-                color,
+                text,
+                14.0,
+                palette.ink,
             );
         }
     }
@@ -585,6 +618,15 @@ fn draft_size(size: [u32; 2], scale: f32) -> [u32; 2] {
     size.map(|side| ((side as f32 * scale).round() as u32).max(1))
 }
 
+/// A light's colour for its marker: its intensity `rgb` scaled so the brightest channel is
+/// full (a dim light is still seen), black for a dark one.
+fn light_color(rgb: Vec3) -> egui::Color32 {
+    let brightest = rgb.max_element();
+    let shown = if brightest > 0.0 { rgb / brightest } else { Vec3::ZERO };
+    let byte = |v: f32| (255.0 * v.clamp(0.0, 1.0)).round() as u8;
+    egui::Color32::from_rgb(byte(shown.x), byte(shown.y), byte(shown.z))
+}
+
 /// `size` shrunk, keeping its shape, until no side is over `limit` (the device's largest
 /// texture), at least one pixel a side.
 fn fit_side(size: [u32; 2], limit: u32) -> [u32; 2] {
@@ -644,6 +686,20 @@ mod tests {
             quality,
             sequence,
         }
+    }
+
+    #[test]
+    fn a_light_marker_takes_its_lights_hue_at_full_brightness() {
+        assert_eq!(light_color(Vec3::new(1.0, 1.0, 1.0)), egui::Color32::WHITE);
+        assert_eq!(
+            light_color(Vec3::new(0.2, 0.1, 0.0)),
+            egui::Color32::from_rgb(255, 128, 0)
+        );
+        assert_eq!(
+            light_color(Vec3::new(3.0, 0.0, 1.5)),
+            egui::Color32::from_rgb(255, 0, 128)
+        );
+        assert_eq!(light_color(Vec3::ZERO), egui::Color32::BLACK);
     }
 
     #[test]
