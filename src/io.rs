@@ -2,10 +2,15 @@
 //! beside the destination, flushed to disk, and replace it by a rename only when complete.
 //! A symbolic link is written through (its target is replaced, the link stays); a device or a
 //! pipe (`/dev/null`, a FIFO) is written to directly, never replaced by a file; a directory is
-//! refused with a message. The scene files, PNGs and CSVs of the CLI and the app all come here.
+//! refused with a message, and so is a read-only file. A command first checks with
+//! [`refuse_same_files`] that no output is one of its inputs or another output. A process
+//! that is stopped removes its temporary files with [`remove_temporaries_then`]. Errors name
+//! no temporary file: the caller names the destination. The scene files, PNGs and CSVs of the
+//! CLI and the app all come here.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// New contents for one path, written completely but not yet in place (see [`stage`]).
 pub struct Staged {
@@ -14,28 +19,105 @@ pub struct Staged {
 
 enum Target {
     /// A regular file (or none yet): the complete temporary file and where it goes.
-    Regular(tempfile::NamedTempFile, PathBuf),
+    Regular(Temporary, PathBuf),
     /// A device or a pipe, written to directly at commit.
     Special(PathBuf, Vec<u8>),
 }
 
 impl Staged {
-    /// The path the contents will land at (a link's target, not the link).
-    #[must_use]
-    pub fn destination(&self) -> &Path {
-        match &self.target {
-            Target::Regular(_, path) | Target::Special(path, _) => path,
-        }
-    }
-
     /// Puts the contents in place: renames the temporary file over the destination, or writes
     /// a device or pipe.
     pub fn commit(self) -> std::io::Result<()> {
         match self.target {
-            Target::Regular(file, path) => file.persist(&path).map(drop).map_err(|e| e.error),
+            Target::Regular(file, path) => file.persist(&path),
             Target::Special(path, bytes) => std::fs::OpenOptions::new().write(true).open(&path)?.write_all(&bytes),
         }
     }
+}
+
+/// The temporary files of this process that exist now (see [`remove_temporaries_then`]).
+static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// The list of live temporary files, locked: while it is held, no other thread makes, renames
+/// or removes one.
+fn live() -> MutexGuard<'static, Vec<PathBuf>> {
+    LIVE.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// Removes every temporary file this process is writing, then runs `then` with no new one
+/// made meanwhile: for a process being stopped (Ctrl-C, `kill`), where `then` ends it, so it
+/// leaves no `.shading-explorer-*.tmp` behind. The files they were to replace are untouched;
+/// one renamed into place already stays.
+pub fn remove_temporaries_then<T>(then: impl FnOnce() -> T) -> T {
+    let live = live();
+    for path in live.iter() {
+        std::fs::remove_file(path).ok();
+    }
+    then()
+}
+
+/// A temporary file beside a destination, on the live list from its creation until it is
+/// renamed into place or removed.
+struct Temporary(Option<tempfile::NamedTempFile>);
+
+impl Temporary {
+    /// A new empty file `.shading-explorer-XXXXXX.tmp` in `directory` with `mode` (the umask
+    /// applies), listed as live.
+    fn create(directory: &Path, mode: u32) -> std::io::Result<Self> {
+        let mut live = live();
+        // Opened here rather than by tempfile, whose errors name the temporary path.
+        let file = tempfile::Builder::new()
+            .prefix(".shading-explorer-")
+            .suffix(".tmp")
+            .make_in(directory, |path| create_new(path, mode))?;
+        live.push(file.path().to_path_buf());
+        Ok(Self(Some(file)))
+    }
+
+    /// The open file, to write to.
+    fn file(&mut self) -> &mut std::fs::File {
+        self.0
+            .as_mut()
+            .expect("a temporary holds its file until persisted or dropped")
+            .as_file_mut()
+    }
+
+    /// Renames the file over `destination` and takes it off the live list (on failure the
+    /// file is removed).
+    fn persist(mut self, destination: &Path) -> std::io::Result<()> {
+        let mut live = live();
+        let file = self
+            .0
+            .take()
+            .expect("a temporary holds its file until persisted or dropped");
+        let path = file.path().to_path_buf();
+        let persisted = file.persist(destination).map(drop).map_err(|e| e.error);
+        live.retain(|p| *p != path);
+        persisted
+    }
+}
+
+impl Drop for Temporary {
+    /// Removes a file not renamed into place and takes it off the live list.
+    fn drop(&mut self) {
+        if let Some(file) = self.0.take() {
+            let mut live = live();
+            let path = file.path().to_path_buf();
+            drop(file);
+            live.retain(|p| *p != path);
+        }
+    }
+}
+
+/// Creates `path`, which must not exist yet, for reading and writing with `mode` (Unix; the
+/// umask applies).
+#[cfg_attr(not(unix), allow(unused_variables))]
+fn create_new(path: &Path, mode: u32) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true).write(true).create_new(true);
+    #[cfg(unix)]
+    std::os::unix::fs::OpenOptionsExt::mode(&mut options, mode);
+    options.open(path)
 }
 
 /// Where writing to `path` must land: through a symbolic link (even a dangling one) to its
@@ -54,9 +136,107 @@ fn resolve(path: &Path) -> std::io::Result<PathBuf> {
     }
 }
 
+/// Which file a path names, however it is spelt (`./`, `..`, absolute, through a symbolic or
+/// hard link).
+#[derive(PartialEq, Eq)]
+enum Identity {
+    /// An existing file on Unix: its device and inode.
+    Existing(u64, u64),
+    /// A file not made yet (or any file elsewhere): its canonical directory and name.
+    Canonical(PathBuf),
+}
+
+/// The file `path` names, or `None` for a device, a pipe or a directory: those are written to
+/// directly or refused, never replaced.
+fn identity(path: &Path) -> Option<Identity> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Some(existing(path, &m)),
+        Ok(_) => None,
+        Err(_) => Some(Identity::Canonical(where_created(path))),
+    }
+}
+
+/// The identity of the existing regular file at `path`.
+#[cfg(unix)]
+fn existing(_path: &Path, metadata: &std::fs::Metadata) -> Identity {
+    use std::os::unix::fs::MetadataExt as _;
+    Identity::Existing(metadata.dev(), metadata.ino())
+}
+
+/// The identity of the existing regular file at `path`.
+#[cfg(not(unix))]
+fn existing(path: &Path, _metadata: &std::fs::Metadata) -> Identity {
+    Identity::Canonical(std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()))
+}
+
+/// Where a file not there yet would be made: through a dangling link to its target, in its
+/// directory resolved (as given when that does not exist either, so the write fails on it).
+fn where_created(path: &Path) -> PathBuf {
+    let target = resolve(path).unwrap_or_else(|_| path.to_path_buf());
+    let (Some(name), Some(directory)) = (target.file_name(), target.parent()) else {
+        return target;
+    };
+    let directory = if directory.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        directory
+    };
+    std::fs::canonicalize(directory).map_or_else(|_| target.clone(), |d| d.join(name))
+}
+
+/// A file a command reads or writes, with what names it in messages (`"-o"`, `"the scene"`).
+pub type Named<'a> = (&'a str, &'a Path);
+
+/// Refuses, before any work, a command whose output is one of its inputs (the output would
+/// replace it) or the same file as another output (one would replace the other), compared as
+/// files, not as strings: `./`, `..`, an absolute path, a symbolic or a hard link name the
+/// same file. A device or a pipe may be named twice (`/dev/null`): it is written to, not
+/// replaced.
+pub fn refuse_same_files(inputs: &[Named<'_>], outputs: &[Named<'_>]) -> anyhow::Result<()> {
+    let (inputs, outputs) = (identified(inputs), identified(outputs));
+    for (k, ((role, path), file)) in outputs.iter().enumerate() {
+        if let Some(((input_role, input), _)) = inputs.iter().find(|(_, other)| other == file) {
+            anyhow::bail!(
+                "{role} {} is the same file as {input_role} {}, which it would replace; give {role} another file",
+                path.display(),
+                input.display()
+            );
+        }
+        if let Some(((other_role, other), _)) = outputs[..k].iter().find(|(_, other)| other == file) {
+            anyhow::bail!(
+                "{other_role} {} and {role} {} are the same file, so one would replace the other; give each its own",
+                other.display(),
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `files` with the file each names, leaving out devices, pipes and directories (see
+/// [`identity`]).
+fn identified<'a>(files: &[Named<'a>]) -> Vec<(Named<'a>, Identity)> {
+    files
+        .iter()
+        .filter_map(|&(role, path)| Some(((role, path), identity(path)?)))
+        .collect()
+}
+
+/// Whether the existing file at `path` is one the user made read-only: no write permission for
+/// anyone (`chmod a-w`, refused even to root, whose shell would overwrite it), or none for this
+/// user (refused as the shell's `>` refuses it). Renaming over it would bypass its mode.
+fn read_only(path: &Path, metadata: &std::fs::Metadata) -> bool {
+    metadata.permissions().readonly()
+        || std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .is_err_and(|e| e.kind() == std::io::ErrorKind::PermissionDenied)
+}
+
 /// Writes `bytes` for `path` without touching what is there yet: to a temporary file in the
 /// destination's directory (with the destination's permissions, or the usual ones for a new
-/// file), flushed to disk. Nothing changes at `path` until [`Staged::commit`].
+/// file), flushed to disk. Nothing changes at `path` until [`Staged::commit`]. A directory
+/// and a read-only file (see [`read_only`]) are refused.
 pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     let target = resolve(path)?;
     let existing = std::fs::metadata(&target).ok();
@@ -71,24 +251,27 @@ pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
             target: Target::Special(target, bytes.to_vec()),
         });
     }
+    if existing.as_ref().is_some_and(|m| read_only(&target, m)) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::PermissionDenied,
+            "it is read-only, so it is not replaced; make it writable (chmod u+w) or give another file",
+        ));
+    }
     let directory = match target.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".shading-explorer-").suffix(".tmp");
+    // The mode a plain create gives (the umask applies), or the file's own.
     #[cfg(unix)]
-    {
+    let mode = {
         use std::os::unix::fs::PermissionsExt as _;
-        // The mode a plain create gives (the umask applies), or the file's own.
-        let mode = existing.as_ref().map_or(0o666, |m| m.permissions().mode() & 0o7777);
-        builder.permissions(std::fs::Permissions::from_mode(mode));
-    }
-    let mut file = builder.tempfile_in(directory)?;
-    // On the file itself: tempfile's own writer names its temporary path in the error, which
-    // means nothing to the user (the error names the destination).
-    file.as_file_mut().write_all(bytes)?;
-    file.as_file().sync_all()?;
+        existing.as_ref().map_or(0o666, |m| m.permissions().mode() & 0o7777)
+    };
+    #[cfg(not(unix))]
+    let mode = 0o666;
+    let mut file = Temporary::create(&directory, mode)?;
+    file.file().write_all(bytes)?;
+    file.file().sync_all()?;
     Ok(Staged {
         target: Target::Regular(file, target),
     })
@@ -169,7 +352,6 @@ mod tests {
         let null = Path::new("/dev/null");
         if null.exists() {
             let staged = stage(null, b"anything").expect("staged");
-            assert_eq!(staged.destination(), null);
             staged.commit().expect("/dev/null takes anything");
             let kind = std::fs::metadata(null).expect("still there").file_type();
             use std::os::unix::fs::FileTypeExt as _;
@@ -199,6 +381,93 @@ mod tests {
             1,
             "and removes its temporary"
         );
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn an_output_naming_an_input_or_another_output_is_refused_however_it_is_spelt() {
+        let dir = scratch("same-files");
+        let scene = dir.join("scene.toml");
+        std::fs::write(&scene, "old").expect("writable");
+        std::fs::create_dir_all(dir.join("sub")).expect("a subdirectory");
+        std::fs::hard_link(&scene, dir.join("hard.toml")).expect("a hard link");
+        std::os::unix::fs::symlink(&scene, dir.join("soft.toml")).expect("a link");
+        std::os::unix::fs::symlink(dir.join("new.png"), dir.join("dangling.png")).expect("a link");
+        // The scene by way of the root, from the current directory: ../../tmp/…/scene.toml.
+        let up: PathBuf = std::env::current_dir()
+            .expect("a cwd")
+            .components()
+            .skip(1)
+            .map(|_| "..")
+            .collect();
+        let relative = up.join(scene.strip_prefix("/").expect("an absolute temp dir"));
+        let input = [("the scene", scene.as_path())];
+        for spelling in [
+            dir.join(".").join("scene.toml"),
+            dir.join("sub").join("..").join("scene.toml"),
+            dir.join("hard.toml"),
+            dir.join("soft.toml"),
+            relative,
+        ] {
+            let error = refuse_same_files(&input, &[("-o", &spelling)]).expect_err("the scene itself");
+            assert!(error.to_string().contains("is the same file as the scene"), "{error}");
+        }
+        let (png, dotted) = (dir.join("new.png"), dir.join("sub").join("..").join("new.png"));
+        let error = refuse_same_files(&input, &[("-o", &png), ("--csv", &dotted)]).expect_err("one new file");
+        assert!(error.to_string().contains("are the same file"), "{error}");
+        let error = refuse_same_files(&[], &[("-o", &png), ("--csv", &dir.join("dangling.png"))])
+            .expect_err("a dangling link names its target");
+        assert!(error.to_string().contains("--csv"), "{error}");
+        let null = Path::new("/dev/null");
+        refuse_same_files(&input, &[("-o", &png), ("--csv", &dir.join("c.csv"))]).expect("different files");
+        refuse_same_files(&input, &[("-o", null), ("--csv", null)]).expect("a device is written to, not replaced");
+        assert_eq!(std::fs::read_to_string(&scene).expect("readable"), "old");
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_read_only_file_is_not_replaced_even_for_root() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = scratch("read-only");
+        let path = dir.join("kept.png");
+        std::fs::write(&path, "old").expect("writable");
+        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o444)).expect("chmod");
+        let error = write_atomically(&path, b"new").expect_err("read-only");
+        assert_eq!(error.kind(), std::io::ErrorKind::PermissionDenied);
+        assert!(
+            cannot_write(&path, &error)
+                .to_string()
+                .contains("kept.png: it is read-only"),
+            "{error}"
+        );
+        assert_eq!(std::fs::read_to_string(&path).expect("readable"), "old");
+        assert_eq!(
+            std::fs::read_dir(&dir).expect("listable").count(),
+            1,
+            "no temporary left"
+        );
+        std::fs::remove_dir_all(dir).ok();
+    }
+
+    #[test]
+    fn a_failed_write_names_the_destination_not_the_temporary_file() {
+        let dir = scratch("failed");
+        let not_a_directory = dir.join("file");
+        std::fs::write(&not_a_directory, "").expect("writable");
+        for path in [dir.join("missing").join("out.png"), not_a_directory.join("out.png")] {
+            let error = write_atomically(&path, b"new").expect_err("no such directory");
+            let message = cannot_write(&path, &error).to_string();
+            assert!(
+                message.starts_with(&format!("cannot write {}: ", path.display())),
+                "{message}"
+            );
+            assert!(
+                !message.contains(".shading-explorer-") && !message.contains(".tmp"),
+                "{message}"
+            );
+        }
         std::fs::remove_dir_all(dir).ok();
     }
 }

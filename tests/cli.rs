@@ -561,7 +561,7 @@ fn chart_writes_both_files_or_neither_and_refuses_a_scene_it_would_ignore() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        String::from_utf8_lossy(&out.stderr).contains("both name"),
+        String::from_utf8_lossy(&out.stderr).contains("are the same file"),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
@@ -828,4 +828,142 @@ fn a_full_disk_keeps_the_old_file_and_leaves_no_temporary() {
         .collect();
     names.sort();
     assert_eq!(names, ["filler", "plate.png"], "no temporary file left");
+}
+
+/// Every entry of `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("listable")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// An output that is an input, or two outputs that are one file, by any spelling: refused
+/// before any work with one line naming both, and nothing written.
+#[cfg(unix)]
+#[test]
+fn an_output_naming_an_input_or_another_output_is_refused_and_nothing_written() {
+    let dir = scratch("same-files");
+    let scene = write(&dir, "s.toml", LECTURE_SCENE);
+    std::fs::hard_link(&scene, dir.join("hard.toml")).expect("a hard link");
+    std::os::unix::fs::symlink("s.toml", dir.join("soft.toml")).expect("a link");
+    let before = listing(&dir);
+    let refused = |args: Vec<std::ffi::OsString>, says: &str| {
+        let out = binary().args(&args).current_dir(&dir).output().expect("runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.lines().count() == 1 && stderr.contains(says),
+            "{args:?}: {stderr}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(&scene).expect("kept"),
+            LECTURE_SCENE,
+            "{args:?}"
+        );
+        assert_eq!(listing(&dir), before, "{args:?}: nothing written");
+    };
+    let os = |args: &[&str]| args.iter().map(std::ffi::OsString::from).collect::<Vec<_>>();
+    let through_parent = format!("../{}/s.toml", dir.file_name().expect("named").to_string_lossy());
+    let absolute = dir.join("s.toml").to_string_lossy().into_owned();
+    let same_as_scene = "is the same file as the scene s.toml";
+    for output in [
+        "s.toml",
+        "./s.toml",
+        &through_parent,
+        &absolute,
+        "hard.toml",
+        "soft.toml",
+    ] {
+        refused(
+            os(&["render", "s.toml", "--backend", "cpu", "--size", "8x8", "-o", output]),
+            same_as_scene,
+        );
+    }
+    refused(
+        os(&[
+            "compare",
+            "s.toml",
+            "--vary",
+            "objects[0].material.shininess=2,8",
+            "-o",
+            "soft.toml",
+        ]),
+        same_as_scene,
+    );
+    refused(
+        os(&[
+            "bench",
+            "s.toml",
+            "--backend",
+            "cpu",
+            "--frames",
+            "1",
+            "--error-map",
+            "hard.toml",
+        ]),
+        same_as_scene,
+    );
+    refused(
+        os(&["--scene", "s.toml", "--screenshot", "./s.toml"]),
+        "--screenshot ./s.toml is the same file as --scene s.toml",
+    );
+    refused(
+        os(&["--scene", "s.toml", "--frame-log", "hard.toml"]),
+        "--frame-log hard.toml is the same file",
+    );
+    refused(
+        os(&["chart", "--kind", "normals", "-o", "c.png", "--csv", "./c.png"]),
+        "-o c.png and --csv ./c.png are the same file",
+    );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// A file the user made read-only (`chmod a-w`) is not replaced, even by root (renaming over
+/// it would bypass its mode): one line names it and says so.
+#[cfg(unix)]
+#[test]
+fn a_read_only_file_is_not_replaced() {
+    use std::os::unix::fs::PermissionsExt as _;
+    let dir = scratch("read-only");
+    let png = write(&dir, "kept.png", "the picture saved before");
+    std::fs::set_permissions(&png, std::fs::Permissions::from_mode(0o444)).expect("chmod a-w");
+    let out = binary()
+        .args(["render", "--backend", "cpu", "--size", "8x8", "-o"])
+        .arg(&png)
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.lines().count() == 1 && stderr.contains("kept.png: it is read-only"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read(&png).expect("kept"), b"the picture saved before");
+    assert_eq!(listing(&dir), ["kept.png"], "no temporary file left");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// A write that fails (its directory is missing, or is a file) names the destination, never
+/// the temporary file it would have gone through.
+#[test]
+fn a_failed_write_names_the_destination_not_the_temporary_file() {
+    let dir = scratch("failed-write");
+    let file = write(&dir, "file", "");
+    for png in [dir.join("missing").join("out.png"), file.join("out.png")] {
+        let out = binary()
+            .args(["render", "--backend", "cpu", "--size", "8x8", "-o"])
+            .arg(&png)
+            .output()
+            .expect("runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.starts_with(&format!("error: cannot write {}: ", png.display())) && !stderr.contains(".tmp"),
+            "{stderr}"
+        );
+    }
+    std::fs::remove_dir_all(dir).ok();
 }

@@ -754,6 +754,15 @@ fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
 
 /// Opens the window; returns an error (for one line on stderr) when there is no display.
 pub fn run(options: Options) -> anyhow::Result<()> {
+    let scene_file = options.scene.as_deref().map(|path| ("--scene", path));
+    let outputs: Vec<_> = [
+        ("--screenshot", &options.screenshot),
+        ("--frame-log", &options.frame_log),
+    ]
+    .into_iter()
+    .filter_map(|(flag, path)| Some((flag, path.as_deref()?)))
+    .collect();
+    crate::io::refuse_same_files(scene_file.as_slice(), &outputs)?;
     // A screenshot is a script's request: a scene that cannot be read fails it, rather than
     // a picture of the default scene (the window itself shows the note instead).
     if options.screenshot.is_some()

@@ -110,6 +110,9 @@ const WARM_UP_FRAMES: u32 = 5;
 
 /// Runs the benchmark and returns its one-line report.
 pub fn bench(args: &BenchArgs) -> anyhow::Result<String> {
+    let scene_file = args.scene.as_deref().map(|path| ("the scene", path));
+    let error_map = args.error_map.as_deref().map(|path| ("--error-map", path));
+    crate::io::refuse_same_files(scene_file.as_slice(), error_map.as_slice())?;
     let mut scene = scene_or_default(args.scene.as_deref())?;
     crate::render::check_frame_budget(&scene, args.size.0, args.size.1).map_err(anyhow::Error::msg)?;
     let mut warm_rss = None;

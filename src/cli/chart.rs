@@ -62,6 +62,11 @@ const CHART_SIZE: (u32, u32) = (960, 640);
 
 /// Measures and draws the chart; writes the PNG (and CSV) only when everything worked.
 pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
+    let scene_file = args.scene.as_deref().map(|path| ("the scene", path));
+    let outputs: Vec<_> = std::iter::once(("-o", args.output.as_path()))
+        .chain(args.csv.as_deref().map(|path| ("--csv", path)))
+        .collect();
+    crate::io::refuse_same_files(scene_file.as_slice(), &outputs)?;
     if args.scene.is_some() && matches!(args.kind, ChartKind::Beta | ChartKind::Normals | ChartKind::Gouraud) {
         anyhow::bail!(
             "--kind {} measures the lecture's own unit-sphere study and reads no scene; leave the scene out \
@@ -114,9 +119,6 @@ pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
     let csv = match &args.csv {
         Some(path) => {
             let staged = crate::io::stage(path, csv.as_bytes()).map_err(|e| crate::io::cannot_write(path, &e))?;
-            if staged.destination() == chart.destination() {
-                anyhow::bail!("-o and --csv both name {}; give them different files", path.display());
-            }
             Some((staged, path))
         }
         None => None,

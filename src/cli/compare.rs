@@ -26,6 +26,8 @@ pub struct CompareArgs {
 
 /// Renders every cell and writes the grid; nothing is written on failure.
 pub fn compare(args: &CompareArgs) -> anyhow::Result<String> {
+    let scene_file = args.scene.as_deref().map(|path| ("the scene", path));
+    crate::io::refuse_same_files(scene_file.as_slice(), &[("-o", &args.output)])?;
     let scene = scene_or_default(args.scene.as_deref())?;
     let name = args
         .scene

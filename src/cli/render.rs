@@ -32,6 +32,8 @@ pub struct RenderArgs {
 
 /// Renders and writes the PNG; nothing is written on failure.
 pub fn render(args: &RenderArgs) -> anyhow::Result<String> {
+    let scene_file = args.scene.as_deref().map(|path| ("the scene", path));
+    crate::io::refuse_same_files(scene_file.as_slice(), &[("-o", &args.output)])?;
     let scene = scene_or_default(args.scene.as_deref())?;
     let (width, height) = args.size;
     crate::render::check_frame_budget(&scene, width, height).map_err(anyhow::Error::msg)?;
