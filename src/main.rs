@@ -56,8 +56,33 @@ fn print_result(text: &str) -> ExitCode {
     }
 }
 
+/// Stops on Ctrl-C (SIGINT) or `kill` (SIGTERM) without leaving a temporary file behind: a
+/// thread waits for either, removes the files being written and ends the process by that
+/// signal (the shell sees 130 or 143); the files they were to replace are untouched.
+#[cfg(unix)]
+fn remove_temporaries_on_stop() {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = match signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) {
+        Ok(signals) => signals,
+        Err(e) => return eprintln!("note: cannot catch Ctrl-C ({e}); a write it stops may leave a temporary file"),
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            shading_explorer::io::remove_temporaries_then(|| {
+                signal_hook::low_level::emulate_default_handler(signal).ok();
+                std::process::exit(128 + signal)
+            });
+        }
+    });
+}
+
+/// Elsewhere the default handlers stay (an interrupted write may leave its temporary file).
+#[cfg(not(unix))]
+fn remove_temporaries_on_stop() {}
+
 fn main() -> ExitCode {
     shading_explorer::render::gpu::keep_freed_memory();
+    remove_temporaries_on_stop();
     let args = Cli::parse();
     let result = match &args.command {
         Some(Command::Eval(a)) => cli::eval(a),

@@ -967,3 +967,69 @@ fn a_failed_write_names_the_destination_not_the_temporary_file() {
     }
     std::fs::remove_dir_all(dir).ok();
 }
+
+/// The temporary files `.shading-explorer-*.tmp` in `dir`.
+fn temporaries(dir: &Path) -> Vec<String> {
+    listing(dir).into_iter().filter(|n| n.ends_with(".tmp")).collect()
+}
+
+/// SIGTERM or SIGINT while a PNG is being written (strace holds its flush to disk for three
+/// seconds) ends the process by that signal, removes the temporary file and keeps the picture
+/// saved before.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_interrupted_write_leaves_no_temporary_and_keeps_the_old_file() {
+    use std::os::unix::process::ExitStatusExt as _;
+    if Command::new("strace").arg("-V").output().is_err() {
+        return eprintln!("skipping: no strace here to hold a write open");
+    }
+    for (signal, name) in [(15, "TERM"), (2, "INT")] {
+        let dir = scratch(&format!("interrupted-{name}"));
+        let png = write(&dir, "kept.png", "the picture saved before");
+        let tracer = Command::new("strace")
+            .args(["-f", "-qq", "-o", "/dev/null", "-e", "trace=fsync"])
+            .args(["-e", "inject=fsync:delay_enter=3000000"])
+            .arg(env!("CARGO_BIN_EXE_shading-explorer"))
+            .args([
+                "render",
+                "scenes/sphere.toml",
+                "--backend",
+                "cpu",
+                "--size",
+                "64x64",
+                "-o",
+            ])
+            .arg(&png)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("strace runs");
+        let start = std::time::Instant::now();
+        while temporaries(&dir).is_empty() && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        assert_eq!(temporaries(&dir).len(), 1, "the write is under way");
+        let children = format!("/proc/{0}/task/{0}/children", tracer.id());
+        let renderer = std::fs::read_to_string(children).expect("strace's child");
+        let killed = Command::new("kill")
+            .arg(format!("-{name}"))
+            .arg(renderer.trim())
+            .status()
+            .expect("kill runs");
+        assert!(killed.success());
+        let out = tracer.wait_with_output().expect("strace ends");
+        let ended_by_signal = out.status.signal() == Some(signal) || out.status.code() == Some(128 + signal);
+        assert!(
+            ended_by_signal,
+            "SIG{name}: {:?} {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(
+            std::fs::read(&png).expect("kept"),
+            b"the picture saved before",
+            "SIG{name}"
+        );
+        assert_eq!(listing(&dir), ["kept.png"], "SIG{name}: no temporary file left");
+        std::fs::remove_dir_all(dir).ok();
+    }
+}
