@@ -222,6 +222,41 @@ fn clicking_the_view_inspects_the_surface_point() {
         (at - centre).length() < 1.5,
         "the point projects to {at:?}, clicked at {centre:?}"
     );
+    // The window is on the far side of the view from the point (the sphere is left of the
+    // centre: the window right of it), clear of the point.
+    let window = harness.get_by_label("Inspector").rect();
+    let view = viewport.rect().expect("laid out");
+    assert!(
+        window.left() > view.center().x - 1.0,
+        "window {window:?}, view {view:?}"
+    );
+    assert!(!window.contains(at), "the window {window:?} covers the point {at:?}");
+    // Collapsed, it stays collapsed through an orbit (it used to open anew, expanded).
+    harness.get_by_label("Hide").click();
+    harness.run();
+    assert!(
+        harness
+            .query_by_label_contains("The lighting model at the clicked point")
+            .is_none()
+    );
+    shading_explorer::app::orbit(&mut harness.state_mut().scene.camera, 0.2, 0.0);
+    harness.run();
+    assert!(
+        harness
+            .query_by_label_contains("The lighting model at the clicked point")
+            .is_none(),
+        "still collapsed after the orbit"
+    );
+    harness.get_by_label("Show").click();
+    harness.run();
+    // Diagram only: the window goes, the figures stay, and a button brings it back.
+    harness.get_by_label("diagram only").click();
+    harness.run();
+    assert!(harness.query_by_label("Inspector").is_none(), "no window");
+    assert!(harness.state().inspector.breakdown().is_some(), "still inspecting");
+    harness.get_by_label("Inspector: show the table").click();
+    harness.run();
+    harness.get_by_label_contains("The lighting model at the clicked point");
 }
 
 #[test]

@@ -2,11 +2,13 @@
 //! by the wgpu renderer. The UI edits the [`Scene`]; it never does lighting.
 
 mod ab;
+mod diagram;
 mod dialog;
 mod drawer;
 mod editing;
 mod hedgehog;
 mod inspector;
+mod inspector_window;
 mod overlay;
 mod panel;
 mod picture;
@@ -21,7 +23,7 @@ use crate::scene::{self, Scene};
 pub use ab::{AbMode, AbView, BSource, b_scene};
 pub use dialog::{FileDialogs, Purpose};
 pub use studies::{CompareWindow, SpeedWindow};
-pub use viewport::{Quality, SETTLE, Viewport};
+pub use viewport::{Quality, SETTLE, Viewport, orbit};
 
 /// Key under which the scene is persisted (as scene-file TOML).
 const STORAGE_KEY: &str = "scene";
@@ -87,10 +89,8 @@ pub struct ExplorerApp {
     pub ab: ab::AbView,
     /// The hedgehog overlay of the selected object's vertex normals.
     pub hedgehog: hedgehog::HedgehogView,
-    /// The inspector's point, the scene it was evaluated in, and the breakdown as text.
-    inspection: Option<Inspection>,
-    /// Counts the inspected points, so each opens its inspector window anew beside it.
-    inspector_placement: u64,
+    /// The inspector's window and figures.
+    pub inspector: inspector_window::InspectorWindow,
     options: Options,
     frames: u64,
     /// The session's scene file, `None` when ephemeral.
@@ -127,20 +127,6 @@ pub struct ExplorerApp {
 const RECENT_KEY: &str = "recent files";
 /// How many recent files the panel offers.
 const MAX_RECENT: usize = 8;
-
-/// Width of the inspector window, in points.
-const INSPECTOR_WIDTH: f32 = 540.0;
-
-/// The inspected point, the scene it was evaluated in, its breakdown and the breakdown as text.
-struct Inspection {
-    probe: crate::report::Probe,
-    scene: Arc<Scene>,
-    breakdown: crate::shading::Breakdown,
-    /// The breakdown at full precision, as `eval` prints it.
-    text: String,
-    /// The readable table (see `inspector::table`).
-    table: Vec<String>,
-}
 
 /// The specular lobe plot's state: its light angle from the normal, and the best-matching β
 /// last computed (for which α and angle), so the study runs only when they change.
@@ -277,8 +263,7 @@ impl ExplorerApp {
             lobe: LobeView::default(),
             hedgehog: hedgehog::HedgehogView::default(),
             ab: ab::AbView::default(),
-            inspection: None,
-            inspector_placement: 0,
+            inspector: inspector_window::InspectorWindow::default(),
             options,
             frames: 0,
         }
@@ -492,208 +477,6 @@ impl ExplorerApp {
             .show(ctx, |ui| panel::lobe_ui(&mut self.lobe, ui, &material));
         self.lobe.open = open;
     }
-
-    /// The inspector: every term of the model at the surface point last clicked.
-    fn inspector_ui(&mut self, ctx: &egui::Context) {
-        let Some(viewport) = self.viewport.as_mut() else { return };
-        let Some(probe) = viewport.inspected else {
-            self.inspection = None;
-            return;
-        };
-        // Evaluate again only when the point or the scene changed, not on every repaint.
-        let stale = self
-            .inspection
-            .as_ref()
-            .is_none_or(|i| i.probe != probe || !Arc::ptr_eq(&i.scene, &self.drawn));
-        if stale {
-            if probe.object >= self.drawn.objects.len() {
-                return;
-            }
-            // A newly clicked object becomes the panel's selection (on the plate: its teapot
-            // and material).
-            if self.inspection.as_ref().is_none_or(|i| i.probe != probe) {
-                self.selected_object = probe.object;
-            }
-            let material = self.drawn.material(probe.object);
-            let lights = self.drawn.lights();
-            let breakdown =
-                crate::shading::evaluate(&self.drawn.lighting(&lights), &material, probe.position, probe.normal);
-            let text = crate::report::to_text(&self.drawn, &lights, &material, &probe, &breakdown);
-            let mut table = inspector::table(
-                &lights,
-                &material,
-                self.drawn.lit_global_ambient(),
-                self.drawn.model,
-                self.drawn.convention,
-                &breakdown,
-            );
-            let preset = self.drawn.objects[probe.object].material.preset.as_deref();
-            table.insert(
-                0,
-                format!(
-                    "object {} ({}), {:?} model, {:?} convention",
-                    probe.object,
-                    preset.unwrap_or(scene::DEFAULT_PRESET),
-                    self.drawn.model,
-                    self.drawn.convention
-                ),
-            );
-            self.inspection = Some(Inspection {
-                probe,
-                scene: Arc::clone(&self.drawn),
-                breakdown,
-                text,
-                table,
-            });
-            self.inspector_placement += 1;
-        }
-        // Beside the point, never on it: in the half of the view the point is not in. A new
-        // point opens a new window there (the user may drag it afterwards).
-        let beside = viewport
-            .rect()
-            .zip(viewport.screen_position(probe.position))
-            .map(|(rect, at)| {
-                let x = if at.x > rect.center().x {
-                    rect.left() + 8.0
-                } else {
-                    rect.right() - INSPECTOR_WIDTH - 24.0
-                };
-                egui::pos2(x.max(rect.left()), rect.top() + 8.0)
-            });
-        let Some(Inspection {
-            text, table, breakdown, ..
-        }) = &self.inspection
-        else {
-            return;
-        };
-        let mut open = true;
-        let mut window = egui::Window::new("Inspector")
-            .id(egui::Id::unique(("inspector", self.inspector_placement)))
-            .open(&mut open)
-            .default_width(INSPECTOR_WIDTH)
-            .max_height(0.6 * ctx.content_rect().height());
-        if let Some(pos) = beside {
-            window = window.default_pos(pos);
-        }
-        let palette = overlay::Palette::current(ctx);
-        window.show(ctx, |ui| {
-            ui.label("The lighting model at the clicked point (click the view to move it)");
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                for (kind, name, vector) in inspector::vectors(breakdown) {
-                    ui.label(
-                        egui::RichText::new(format!("{name} = {}", inspector::vector_text(vector)))
-                            .monospace()
-                            .color(palette.vector(kind)),
-                    );
-                }
-                for line in table {
-                    ui.monospace(line.as_str());
-                }
-                ui.collapsing("full precision (as eval prints it)", |ui| ui.monospace(text.as_str()));
-            });
-        });
-        if !open {
-            viewport.inspected = None;
-        }
-    }
-
-    /// The lecture's central diagram over the view at the inspected point: n, v, and per light
-    /// l, r and h as labelled arrows, projected with the renderer's view so they sit on the
-    /// surface and follow orbit and zoom, with the angles r to v and n to h of the first light.
-    fn vectors_overlay(&self, ctx: &egui::Context) {
-        let (Some(viewport), Some(inspection)) = (self.viewport.as_ref(), self.inspection.as_ref()) else {
-            return;
-        };
-        let Some(rect) = viewport.rect() else { return };
-        let scene = &inspection.scene;
-        let origin = inspection.probe.position;
-        let Some(at) = viewport.screen_position(origin) else {
-            return;
-        };
-        let length = 0.6
-            * scene
-                .objects
-                .get(inspection.probe.object)
-                .map_or(1.0, |o| o.transform().max_scale());
-        // On the panels' layer, after the view's picture: under every window (the inspector).
-        let painter = ctx.layer_painter(egui::LayerId::background()).with_clip_rect(rect);
-        let palette = overlay::Palette::current(ctx);
-        let mut labels: Vec<egui::Rect> = Vec::new();
-        for (kind, name, vector) in inspector::vectors(&inspection.breakdown) {
-            let Some(tip) = vector.and_then(|d| viewport.screen_position(origin + length * d)) else {
-                continue;
-            };
-            let color = palette.vector(kind);
-            if (tip - at).length() < HEAD_ON_POINTS {
-                // Seen along its own line: the drafting sign for a vector toward the viewer.
-                overlay::ring(&painter, &palette, at, 9.0, ARROW_WIDTH, color);
-                painter.circle_filled(at, 2.5, color);
-                let text = format!("{name} (toward you)");
-                place_label(
-                    &painter,
-                    &palette,
-                    &mut labels,
-                    at + egui::vec2(12.0, -12.0),
-                    egui::Align2::LEFT_BOTTOM,
-                    &text,
-                    color,
-                );
-                continue;
-            }
-            overlay::arrow(&painter, &palette, at, tip, ARROW_WIDTH, color);
-            let (near, align) = overlay::beyond_tip(tip, tip - at);
-            place_label(&painter, &palette, &mut labels, near, align, &name, color);
-        }
-        painter.circle_filled(at, 4.0, palette.ink);
-        let first = inspection.breakdown.lights.first();
-        if let Some(t) = first {
-            let degrees = |cosine: Option<f32>| cosine.map(|c| c.clamp(-1.0, 1.0).acos().to_degrees());
-            let text = match (degrees(t.v_dot_r), degrees(t.n_dot_h)) {
-                (Some(rv), Some(nh)) => format!("angle(r, v) = {rv:.1}°   angle(n, h) = {nh:.1}°"),
-                _ => "r or h undefined here".to_owned(),
-            };
-            let below = at + egui::vec2(12.0, 12.0);
-            place_label(
-                &painter,
-                &palette,
-                &mut labels,
-                below,
-                egui::Align2::LEFT_TOP,
-                &text,
-                palette.ink,
-            );
-        }
-    }
-}
-
-/// Width of the diagram's arrows, in points (pixels at 1x; they scale with the UI zoom).
-const ARROW_WIDTH: f32 = 3.0;
-/// A vector whose projected arrow is shorter than this, in points, is drawn as seen head-on.
-const HEAD_ON_POINTS: f32 = 14.0;
-/// Size of the diagram's labels, in points.
-const DIAGRAM_TEXT: f32 = 17.0;
-
-/// Draws a diagram label at `at` by `align`, moved down past any label already placed that it
-/// would cover (l and h pointing the same way keep both names readable).
-fn place_label(
-    painter: &egui::Painter,
-    palette: &overlay::Palette,
-    placed: &mut Vec<egui::Rect>,
-    at: egui::Pos2,
-    align: egui::Align2,
-    text: &str,
-    color: egui::Color32,
-) {
-    let size = painter
-        .layout_no_wrap(text.to_owned(), egui::FontId::proportional(DIAGRAM_TEXT), color)
-        .size();
-    let mut at = at;
-    let mut rect = align.anchor_size(at, size).expand(3.0);
-    while let Some(covered) = placed.iter().find(|p| p.intersects(rect)) {
-        at.y += covered.max.y - rect.min.y + 1.0;
-        rect = align.anchor_size(at, size).expand(3.0);
-    }
-    placed.push(overlay::label(painter, palette, at, align, text, DIAGRAM_TEXT, color));
 }
 
 impl eframe::App for ExplorerApp {
@@ -747,8 +530,14 @@ impl eframe::App for ExplorerApp {
                 }
             });
         self.editing_windows(&ctx);
-        self.inspector_ui(&ctx);
-        self.vectors_overlay(&ctx);
+        if let Some(viewport) = self.viewport.as_mut()
+            && let Some(object) = self.inspector.ui(&ctx, viewport, &self.drawn)
+        {
+            self.selected_object = object;
+        }
+        if let Some(viewport) = self.viewport.as_ref() {
+            self.inspector.paint(&ctx, viewport);
+        }
         if let Some(viewport) = self.viewport.as_ref() {
             self.hedgehog.paint(&ctx, viewport, &self.drawn, self.selected_object);
         }
