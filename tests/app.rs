@@ -105,6 +105,47 @@ fn moving_the_shininess_slider_changes_alpha_and_uniforms() {
     );
 }
 
+/// The app in a wgpu-backed harness of `size` points, as [`harness`] makes it.
+fn harness_of_size(size: egui::Vec2) -> Option<Harness<'static, ExplorerApp>> {
+    let mut harness = harness()?;
+    harness.set_size(size);
+    harness.run();
+    Some(harness)
+}
+
+#[test]
+fn at_1280x800_the_model_terms_exponents_and_a_lights_numbers_show_unscrolled() {
+    let Some(harness) = harness_of_size(egui::vec2(1280.0, 800.0)) else {
+        return;
+    };
+    let on_screen = |role: Option<Role>, label: &str| {
+        let rect = match role {
+            Some(role) => harness.get_by_role_and_label(role, label).rect(),
+            // A label and the swatch it names share the name: the first is the label.
+            None => harness.get_all_by_label(label).next().expect("shown").rect(),
+        };
+        assert!(rect.max.y <= 800.0, "{label} is below the window's bottom: {rect:?}");
+        rect
+    };
+    for label in [
+        "Phong (v·r)^α",
+        "Blinn (n·h)^β",
+        "Terms",
+        "alone:",
+        "I_a",
+        "I_d",
+        "I_s",
+        "position",
+    ] {
+        on_screen(None, label);
+    }
+    let alpha = on_screen(Some(Role::Slider), "α");
+    on_screen(Some(Role::Slider), "β");
+    // A slider the panel's width: 240 points for five decades, where 95 made a 46-point drag
+    // go from 32 to 10000.
+    assert!(alpha.width() >= 200.0, "α's slider is {} points wide", alpha.width());
+}
+
 #[test]
 fn choosing_a_preset_sets_the_material() {
     let Some(mut harness) = harness() else { return };
@@ -126,10 +167,25 @@ fn choosing_a_preset_sets_the_material() {
     assert!((objects[0].material.diffuse[0] - 0.61424).abs() < 1e-6, "uniform k_d");
 }
 
+/// Scrolls the panel to the control `label` and clicks it.
+fn click_in_panel(harness: &mut Harness<'static, ExplorerApp>, label: &str) {
+    harness.get_by_label(label).scroll_to_me();
+    harness.run();
+    harness.get_by_label(label).click();
+    harness.run();
+}
+
+/// Opens the panel's "More" section (the convention, the viewer, the studies and the objects).
+fn open_more(harness: &mut Harness<'static, ExplorerApp>) {
+    harness.get_by_label("More").click();
+    harness.run();
+}
+
 #[test]
 fn gallery_case_loads_with_its_explanation() {
     let Some(mut harness) = harness() else { return };
     harness.run();
+    open_more(&mut harness);
     harness.get_by_role_and_label(Role::ComboBox, "failure gallery").click();
     harness.run();
     harness.get_by_label("Gouraud at 8 bands, α = 200").click();
@@ -144,8 +200,8 @@ fn gallery_case_loads_with_its_explanation() {
 fn compare_window_renders_a_grid() {
     let Some(mut harness) = harness() else { return };
     harness.run();
-    harness.get_by_label("Compare parameters…").click();
-    harness.run();
+    open_more(&mut harness);
+    click_in_panel(&mut harness, "Compare parameters…");
     harness.get_by_label("Render grid").click();
     harness.run();
     harness.get_by_role(Role::Image);
@@ -291,8 +347,8 @@ fn the_saved_state_reopens_and_a_broken_one_falls_back_with_a_note() {
 fn the_specular_lobe_window_shows_both_models_and_the_best_beta() {
     let Some(mut harness) = harness() else { return };
     harness.run();
-    harness.get_by_label("Specular lobe…").click();
-    harness.run();
+    open_more(&mut harness);
+    click_in_panel(&mut harness, "Specular lobe…");
     // The default scene's gold: α = 51.2, β following it at the default ratio 4.
     harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β for this light");
     settle(&mut harness);
@@ -420,8 +476,8 @@ fn the_hedgehog_colours_quills_by_their_error_and_rings_the_poles() {
     coarse(&mut harness, shading_explorer::geometry::NormalMethod::Face);
     settle(&mut harness);
     let plain = harness.render().expect("the harness renders");
-    harness.get_by_label("hedgehog").click();
-    harness.run();
+    open_more(&mut harness);
+    click_in_panel(&mut harness, "hedgehog");
     assert!(harness.state().hedgehog.shown);
     let faces = harness.render().expect("the harness renders");
     let (red, green) = quill_pixels(&plain, &faces);
@@ -1027,6 +1083,7 @@ fn a_modified_preset_says_so_and_a_field_resets_to_its_default() {
 fn controls_explain_themselves_with_the_lectures_formulas() {
     let Some(mut harness) = harness() else { return };
     harness.run();
+    open_more(&mut harness);
     for (control, formula) in [
         ("Phong (v·r)^α", "r = 2(l·n)n − l"),
         ("Blinn (n·h)^β", "h = (l + v)/|l + v|"),
@@ -1173,5 +1230,8 @@ fn a_collapsed_section_stays_collapsed_in_the_next_session() {
     next.ctx.memory_mut(|m| *m = memory);
     next.run();
     assert!(next.query_by_label("Lights (1)").is_none(), "still collapsed");
-    assert!(next.query_by_label("Add sphere").is_some(), "Objects stays open");
+    assert!(
+        next.query_by_role_and_label(Role::Slider, "α").is_some(),
+        "Material stays open"
+    );
 }

@@ -24,8 +24,6 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         );
     }
     ui.separator();
-    studies_ui(app, ui);
-    ui.separator();
     let clean = std::sync::Arc::clone(&app.clean.0);
     // Both are shared, so the panel takes them without copying a string or a scene a frame.
     let path = app.scene_file.clone();
@@ -33,15 +31,23 @@ pub fn parameters_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
         scene: &clean,
         name: file_name(p),
     });
-    model_ui(&mut app.scene, ui, file);
+    // In the lecture's order: the model and its terms, the material, the lights; the rest
+    // under "More". Each section remembers whether it was open (egui keeps it with the window).
+    model_ui(&mut app.scene, ui);
     ui.separator();
-    // Collapsible, each remembering whether it was open (egui keeps it with the window state).
+    egui::CollapsingHeader::new("Material")
+        .default_open(true)
+        .show(ui, |ui| selected_material_ui(app, ui, file));
     egui::CollapsingHeader::new("Lights")
         .default_open(true)
         .show(ui, |ui| lights_ui(app, ui, file));
-    egui::CollapsingHeader::new("Objects")
-        .default_open(true)
-        .show(ui, |ui| objects_ui(app, ui, file));
+    egui::CollapsingHeader::new("More").default_open(false).show(ui, |ui| {
+        scene_settings_ui(&mut app.scene, ui, file);
+        ui.separator();
+        studies_ui(app, ui);
+        ui.separator();
+        objects_ui(app, ui);
+    });
 }
 
 fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
@@ -283,7 +289,8 @@ fn vec3_ui(ui: &mut egui::Ui, label: &str, value: &mut Vec3, speed: f64, tooltip
     });
 }
 
-fn model_ui(scene: &mut Scene, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
+/// The model, the shading frequency, the terms and the exposure: the lecture's first switches.
+fn model_ui(scene: &mut Scene, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         ui.label("Model");
         ui.radio_value(&mut scene.model, Model::Phong, "Phong (v·r)^α")
@@ -300,6 +307,22 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
         ui.radio_value(&mut scene.shading, ShadingFrequency::Normals, "normals")
             .on_hover_text("each fragment's normal n as the colour (n + 1)/2: x red, y green, z blue");
     });
+    terms_ui(ui, &mut scene.terms);
+    ui.horizontal(|ui| {
+        let label = ui.label("exposure");
+        ui.add(
+            egui::Slider::new(&mut scene.exposure, scene::MIN_EXPOSURE..=scene::MAX_EXPOSURE)
+                .logarithmic(true)
+                .max_decimals(3),
+        )
+        .labelled_by(label.id)
+        .on_hover_text("a display aid: every colour times this before clamping, so dim terms show (1 = off; eval never applies it)");
+    });
+}
+
+/// The scene's settings beyond the model: the convention, the viewer, the global ambient and
+/// the background.
+fn scene_settings_ui(scene: &mut Scene, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
     ui.horizontal(|ui| {
         ui.label("Convention");
         ui.radio_value(&mut scene.convention, Convention::Lecture, "lecture")
@@ -328,17 +351,6 @@ fn model_ui(scene: &mut Scene, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
         "the colour where no object is",
         Reset::to(scene::DEFAULT_BACKGROUND).or_file(file, |f| Some(f.background)),
     );
-    terms_ui(ui, &mut scene.terms);
-    ui.horizontal(|ui| {
-        let label = ui.label("exposure");
-        ui.add(
-            egui::Slider::new(&mut scene.exposure, scene::MIN_EXPOSURE..=scene::MAX_EXPOSURE)
-                .logarithmic(true)
-                .max_decimals(3),
-        )
-        .labelled_by(label.id)
-        .on_hover_text("a display aid: every colour times this before clamping, so dim terms show (1 = off; eval never applies it)");
-    });
 }
 
 /// The scene's term switches (the slide "Adding up the Components"), each with "alone".
@@ -590,7 +602,48 @@ fn attenuation_ui(ui: &mut egui::Ui, abc: &mut Vec3, (near, far): (f32, f32)) {
         });
 }
 
-fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
+/// The selected object's material, with the object picker where there are several.
+fn selected_material_ui(app: &mut ExplorerApp, ui: &mut egui::Ui, file: Option<FileScene<'_>>) {
+    if app.scene.objects.is_empty() {
+        ui.label("no objects (add one under More)");
+        return;
+    }
+    if app.scene.objects.len() > 1 {
+        object_picker(app, ui, "material's object");
+    }
+    let index = app.selected_object;
+    let in_file = file
+        .and_then(|f| f.scene.objects.get(index))
+        .and_then(|o| o.material.resolve());
+    material_ui(
+        ui,
+        &mut app.scene.objects[index].material,
+        in_file.map(|m| (m, file.map_or("", |f| f.name))),
+    );
+}
+
+/// A menu of the scene's objects that sets the selected one; `salt` tells its copies apart.
+fn object_picker(app: &mut ExplorerApp, ui: &mut egui::Ui, salt: &str) {
+    ui.horizontal(|ui| {
+        let label = ui.label("object");
+        egui::ComboBox::from_id_salt(salt)
+            .selected_text(object_name(
+                &app.scene.objects[app.selected_object],
+                app.selected_object,
+            ))
+            .show_ui(ui, |ui| {
+                for (i, o) in app.scene.objects.iter().enumerate() {
+                    ui.selectable_value(&mut app.selected_object, i, object_name(o, i));
+                }
+            })
+            .response
+            .labelled_by(label.id);
+    });
+}
+
+/// The objects: the built-in layouts, adding and removing, and the selected one's shape,
+/// tessellation, normal method, hedgehog and transform.
+fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
     ui.horizontal_wrapped(|ui| {
         ui.strong("Objects");
         for (name, text) in LAYOUTS {
@@ -621,15 +674,8 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui, file: Option<FileScene<'
     if scene.objects.is_empty() {
         return;
     }
-    egui::ComboBox::from_label("object")
-        .selected_text(object_name(&scene.objects[app.selected_object], app.selected_object))
-        .show_ui(ui, |ui| {
-            for (i, o) in scene.objects.iter().enumerate() {
-                ui.selectable_value(&mut app.selected_object, i, object_name(o, i));
-            }
-        });
-    let index = app.selected_object;
-    let object = &mut scene.objects[index];
+    object_picker(app, ui, "object");
+    let object = &mut app.scene.objects[app.selected_object];
     ui.horizontal(|ui| {
         ui.radio_value(&mut object.shape, Shape::Sphere, "sphere");
         ui.radio_value(&mut object.shape, Shape::Teapot, "teapot");
@@ -692,18 +738,21 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui, file: Option<FileScene<'
         0.5,
         "R of T·R·S: rotations about x, then y, then z, in degrees",
     );
-    egui::CollapsingHeader::new("Material")
-        .default_open(true)
-        .show(ui, |ui| {
-            let in_file = file
-                .and_then(|f| f.scene.objects.get(index))
-                .and_then(|o| o.material.resolve());
-            material_ui(
-                ui,
-                &mut object.material,
-                in_file.map(|m| (m, file.map_or("", |f| f.name))),
-            );
-        });
+}
+
+/// Room a slider row leaves beside the slider for its number and its name, in points.
+const SLIDER_LABELS: f32 = 90.0;
+/// A logarithmic slider for an exponent in [0, `max`] as wide as the panel. Its number box
+/// keeps typed entry (double-click) and fine drags: dragged, it moves at the slider's rate at
+/// the value, and with Shift held at a tenth of it (egui's own rule).
+fn exponent_slider(ui: &mut egui::Ui, value: &mut f32, max: f32, name: &str) -> egui::Response {
+    ui.spacing_mut().slider_width = (ui.available_width() - SLIDER_LABELS).max(100.0);
+    ui.add(
+        egui::Slider::new(value, 0.0..=max)
+            .logarithmic(true)
+            .smallest_positive(0.1)
+            .text(name),
+    )
 }
 
 /// How the panel names normal `method` on `shape`.
@@ -875,24 +924,15 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec, in_file: Option<(crat
             file: in_file.map(|(m, name)| (m.emission, name)),
         },
     );
-    ui.add(
-        egui::Slider::new(&mut material.shininess, 0.0..=scene::MAX_EXPONENT)
-            .logarithmic(true)
-            .smallest_positive(0.1)
-            .text("α"),
-    )
-    .on_hover_text("α: Phong's shininess in max(v·r, 0)^α (0^0 = 1)");
+    exponent_slider(ui, &mut material.shininess, scene::MAX_EXPONENT, "α")
+        .on_hover_text("α: Phong's shininess in max(v·r, 0)^α (0^0 = 1); drag the number for fine steps (with Shift finer still), double-click it to type");
     let mut linked = spec.halfway_exponent.is_none();
     let mut ratio = spec.halfway_ratio.unwrap_or(scene::DEFAULT_HALFWAY_RATIO);
     let ratio_before = ratio;
-    ui.add_enabled(
-        !linked,
-        egui::Slider::new(&mut material.halfway_exponent, 0.0..=4.0 * scene::MAX_EXPONENT)
-            .logarithmic(true)
-            .smallest_positive(0.1)
-            .text("β"),
-    )
-    .on_hover_text("β: Blinn's exponent in max(n·h, 0)^β; clear \"match α\" to set it yourself");
+    ui.add_enabled_ui(!linked, |ui| {
+        exponent_slider(ui, &mut material.halfway_exponent, 4.0 * scene::MAX_EXPONENT, "β")
+            .on_hover_text("β: Blinn's exponent in max(n·h, 0)^β; clear \"match α\" to set it yourself; drag the number for fine steps (Shift: finer)");
+    });
     ui.horizontal(|ui| {
         ui.checkbox(&mut linked, "match α: β =")
             .on_hover_text("β follows α at this ratio (4: the halfway angle is half the angle between r and v)");
