@@ -277,6 +277,73 @@ pub fn stage(path: &Path, bytes: &[u8]) -> std::io::Result<Staged> {
     })
 }
 
+/// Reads the regular file at `path`, at most `limit` bytes, without ever blocking on it: a
+/// FIFO, a device, a socket or a directory is refused from its metadata before it is opened
+/// (and again from the open file's, should it have been swapped meanwhile; the open does not
+/// wait for a FIFO's writer), and a larger file (or a link to `/dev/zero`) is refused with
+/// [`std::io::ErrorKind::FileTooLarge`] after `limit + 1` bytes, so memory stays bounded.
+pub fn read_regular(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    refuse_special(&std::fs::metadata(path)?)?;
+    let file = open_without_waiting(path)?;
+    refuse_special(&file.metadata()?)?;
+    let mut bytes = Vec::new();
+    file.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("it is larger than {limit} bytes"),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// An error naming what `metadata` describes when it is not a regular file ("it is a FIFO
+/// (named pipe), not a file").
+fn refuse_special(metadata: &std::fs::Metadata) -> std::io::Result<()> {
+    let kind = metadata.file_type();
+    if kind.is_file() {
+        return Ok(());
+    }
+    let (error, what) = if kind.is_dir() {
+        (std::io::ErrorKind::IsADirectory, "a directory")
+    } else {
+        (std::io::ErrorKind::InvalidInput, special_kind(kind))
+    };
+    Err(std::io::Error::new(error, format!("it is {what}, not a file")))
+}
+
+/// What a file that is neither a regular file nor a directory is, in words.
+#[cfg(unix)]
+fn special_kind(kind: std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt as _;
+    if kind.is_fifo() {
+        "a FIFO (named pipe)"
+    } else if kind.is_char_device() || kind.is_block_device() {
+        "a device"
+    } else if kind.is_socket() {
+        "a socket"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// What a file that is neither a regular file nor a directory is, in words.
+#[cfg(not(unix))]
+fn special_kind(_kind: std::fs::FileType) -> &'static str {
+    "not a regular file"
+}
+
+/// Opens `path` for reading without waiting: on Unix with `O_NONBLOCK`, so a FIFO put in
+/// place of a checked file opens at once (and is then refused) instead of waiting for a writer.
+fn open_without_waiting(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
+    options.open(path)
+}
+
 /// Writes `bytes` to `path` through a temporary file and a rename (see the module doc).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     stage(path, bytes)?.commit()

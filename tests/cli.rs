@@ -1033,3 +1033,55 @@ fn an_interrupted_write_leaves_no_temporary_and_keeps_the_old_file() {
         std::fs::remove_dir_all(dir).ok();
     }
 }
+
+/// Runs `command` with its output captured, failing the test if it runs past `seconds` (the
+/// process is killed first, so a hang fails instead of stalling the suite).
+fn output_within(mut command: Command, seconds: u64) -> std::process::Output {
+    use std::process::Stdio;
+    let mut child = command
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary runs");
+    let start = std::time::Instant::now();
+    while child.try_wait().expect("waitable").is_none() {
+        if start.elapsed().as_secs() >= seconds {
+            child.kill().ok();
+            child.wait().ok();
+            panic!("{command:?} still ran after {seconds} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("ended")
+}
+
+/// A FIFO, a directory or a device given as the scene is refused at once, by what it is, and
+/// nothing is written.
+#[cfg(unix)]
+#[test]
+fn a_fifo_a_directory_or_a_device_as_the_scene_is_refused_at_once() {
+    let dir = scratch("special");
+    let fifo = dir.join("scene.toml");
+    std::fs::remove_file(&fifo).ok();
+    let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
+    assert!(made.success());
+    let png = dir.join("out.png");
+    for (scene, what) in [
+        (fifo.as_path(), "is a FIFO (named pipe), not a file"),
+        (dir.as_path(), "is a directory, not a file"),
+        (Path::new("/dev/zero"), "is a device, not a file"),
+    ] {
+        let mut command = binary();
+        command.arg("render").arg(scene).arg("-o").arg(&png);
+        let out = output_within(command, 20);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(
+            stderr.contains(&format!("{}: cannot read the file: it {what}", scene.display())),
+            "{stderr}"
+        );
+        assert!(!png.exists(), "nothing written");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}

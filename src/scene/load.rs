@@ -38,9 +38,9 @@ impl std::fmt::Display for SceneError {
 /// file (or `/dev/zero`) is refused before it is parsed.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 
-/// Reads and validates the scene file at `path` (at most [`MAX_SCENE_BYTES`], UTF-8).
+/// Reads and validates the scene file at `path` (a regular file of at most
+/// [`MAX_SCENE_BYTES`], UTF-8; a FIFO, a device or a directory is refused at once).
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
-    use std::io::Read as _;
     let file = path.display().to_string();
     let error = |location: Option<(usize, usize)>, message: String| SceneError {
         file: file.clone(),
@@ -48,19 +48,17 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
         path: None,
         message,
     };
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_SCENE_BYTES + 1).read_to_end(&mut bytes))
-        .map_err(|e| error(None, format!("cannot read the file: {e}")))?;
-    if bytes.len() as u64 > MAX_SCENE_BYTES {
-        return Err(error(
-            None,
+    let bytes = crate::io::read_regular(path, MAX_SCENE_BYTES).map_err(|e| {
+        let message = if e.kind() == std::io::ErrorKind::FileTooLarge {
             format!(
                 "the file is larger than {} MB, the limit for a scene file",
                 MAX_SCENE_BYTES >> 20
-            ),
-        ));
-    }
+            )
+        } else {
+            format!("cannot read the file: {e}")
+        };
+        error(None, message)
+    })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let valid = std::str::from_utf8(valid).expect("valid_up_to ends a valid prefix");
