@@ -84,17 +84,41 @@ impl Temporary {
 
     /// Renames the file over `destination` and takes it off the live list (on failure the
     /// file is removed).
-    fn persist(mut self, destination: &Path) -> std::io::Result<()> {
+    fn persist(self, destination: &Path) -> std::io::Result<()> {
+        self.rename(destination, Replace::Yes)
+    }
+
+    /// Renames the file to `destination`, which must not exist yet ([`ErrorKind::AlreadyExists`]
+    /// if it does), and takes it off the live list (on failure the file is removed).
+    ///
+    /// [`ErrorKind::AlreadyExists`]: std::io::ErrorKind::AlreadyExists
+    fn persist_new(self, destination: &Path) -> std::io::Result<()> {
+        self.rename(destination, Replace::No)
+    }
+
+    /// Renames the file to `destination`, replacing a file there or not, and takes it off the
+    /// live list (on failure the file is removed).
+    fn rename(mut self, destination: &Path, replace: Replace) -> std::io::Result<()> {
         let mut live = live();
         let file = self
             .0
             .take()
             .expect("a temporary holds its file until persisted or dropped");
         let path = file.path().to_path_buf();
-        let persisted = file.persist(destination).map(drop).map_err(|e| e.error);
+        let persisted = match replace {
+            Replace::Yes => file.persist(destination),
+            Replace::No => file.persist_noclobber(destination),
+        };
+        let persisted = persisted.map(drop).map_err(|e| e.error);
         live.retain(|p| *p != path);
         persisted
     }
+}
+
+/// Whether a rename may replace a file at its destination.
+enum Replace {
+    Yes,
+    No,
 }
 
 impl Drop for Temporary {
@@ -298,6 +322,24 @@ pub fn read_regular(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// Checks, from its metadata only, that `path` is a regular file of at most `limit` bytes or
+/// none at all, so whoever reads it next will not wait on a FIFO or read without end: the
+/// error says what it is ([`read_regular`]'s messages).
+pub fn check_regular(path: &Path, limit: u64) -> std::io::Result<()> {
+    let metadata = match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        metadata => metadata?,
+    };
+    refuse_special(&metadata)?;
+    if metadata.len() > limit {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("it is larger than {limit} bytes"),
+        ));
+    }
+    Ok(())
+}
+
 /// An error naming what `metadata` describes when it is not a regular file ("it is a FIFO
 /// (named pipe), not a file").
 fn refuse_special(metadata: &std::fs::Metadata) -> std::io::Result<()> {
@@ -342,6 +384,83 @@ fn open_without_waiting(path: &Path) -> std::io::Result<std::fs::File> {
     #[cfg(unix)]
     std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
     options.open(path)
+}
+
+/// Copies the regular file `from` to `to`, which must not exist yet: complete and flushed
+/// before it appears under its name, never replacing a file ([`ErrorKind::AlreadyExists`] if
+/// `to` exists). For keeping a file aside before its place is written over.
+///
+/// [`ErrorKind::AlreadyExists`]: std::io::ErrorKind::AlreadyExists
+pub fn copy_new(from: &Path, to: &Path) -> std::io::Result<()> {
+    refuse_special(&std::fs::metadata(from)?)?;
+    let mut source = open_without_waiting(from)?;
+    refuse_special(&source.metadata()?)?;
+    let directory = match to.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    let mut copy = Temporary::create(directory, 0o666)?;
+    std::io::copy(&mut source, copy.file())?;
+    copy.file().sync_all()?;
+    copy.persist_new(to)
+}
+
+/// Whether the regular files `a` and `b` hold the same bytes (read a block at a time, so a
+/// large file is not read whole).
+pub fn same_contents(a: &Path, b: &Path) -> std::io::Result<bool> {
+    use std::io::Read as _;
+    let open = |path: &Path| -> std::io::Result<std::fs::File> {
+        refuse_special(&std::fs::metadata(path)?)?;
+        let file = open_without_waiting(path)?;
+        refuse_special(&file.metadata()?)?;
+        Ok(file)
+    };
+    let (mut a, mut b) = (open(a)?, open(b)?);
+    if a.metadata()?.len() != b.metadata()?.len() {
+        return Ok(false);
+    }
+    let (mut block_a, mut block_b) = (vec![0; 1 << 16], vec![0; 1 << 16]);
+    loop {
+        let n = a.read(&mut block_a)?;
+        if n == 0 {
+            return Ok(b.read(&mut block_b[..1])? == 0);
+        }
+        b.read_exact(&mut block_b[..n])?;
+        if block_a[..n] != block_b[..n] {
+            return Ok(false);
+        }
+    }
+}
+
+/// An exclusive lock on a file, held until dropped (or the process ends, however it ends).
+pub struct Lock {
+    /// The open file, which holds the lock.
+    _file: std::fs::File,
+}
+
+/// Takes an exclusive lock on the regular file `path` (made, empty, if missing), or `None`
+/// when another process holds it: one process at a time may own what the lock guards. Unix
+/// only (`flock`); elsewhere every call gets the lock.
+pub fn try_lock(path: &Path) -> std::io::Result<Option<Lock>> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true).write(true).create(true).truncate(false);
+    #[cfg(unix)]
+    std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
+    let file = options.open(path)?;
+    refuse_special(&file.metadata()?)?;
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsRawFd as _;
+        // SAFETY: flock on a descriptor this function owns, open until the Lock is dropped.
+        if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } != 0 {
+            let error = std::io::Error::last_os_error();
+            if error.kind() == std::io::ErrorKind::WouldBlock {
+                return Ok(None);
+            }
+            return Err(error);
+        }
+    }
+    Ok(Some(Lock { _file: file }))
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename (see the module doc).

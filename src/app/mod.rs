@@ -45,6 +45,8 @@ pub struct Options {
     pub screenshot_failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     /// Folder of the session's scene file (default: eframe's data folder for the app).
     pub state_dir: Option<PathBuf>,
+    /// A note for the status line from before the window opened (eframe's state refused).
+    pub start_note: String,
 }
 
 /// Built-in layouts the objects section offers.
@@ -205,23 +207,23 @@ impl ExplorerApp {
         let dir = (!options.ephemeral)
             .then(|| options.state_dir.clone().or_else(|| eframe::storage_dir(APP_ID)))
             .flatten();
-        let (mut saved, restored) = dir.as_deref().map(saved::SavedScene::open).unzip();
+        let (saved, restored) = dir.as_deref().map(saved::SavedScene::open).unzip();
+        let restored = restored.unwrap_or_default();
         // Before the session file existed, eframe's own store held the scene.
-        let restored = restored.flatten().or_else(|| {
-            (!options.ephemeral)
-                .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
-                .flatten()
-        });
-        let (scene, mut status) = starting_scene(options.scene.as_deref(), restored.as_deref());
-        if options.scene.is_none()
-            && !status.is_empty()
-            && let Some(saved) = saved.as_mut()
-        {
-            status = match saved.unreadable() {
-                Ok(aside) => format!("{status}; the unreadable file is kept as {}", aside.display()),
-                Err(_) => status,
-            };
-        }
+        let legacy = (!options.ephemeral)
+            .then(|| cc.storage.and_then(|s| s.get_string(STORAGE_KEY)))
+            .flatten();
+        let (scene, note) = match (options.scene.as_deref(), restored.scene) {
+            (None, Some(scene)) => (scene, String::new()),
+            (file, _) => starting_scene(file, legacy.as_deref()),
+        };
+        let mut status = [options.start_note.clone()]
+            .into_iter()
+            .chain(restored.note)
+            .chain([note])
+            .filter(|n| !n.is_empty())
+            .collect::<Vec<_>>()
+            .join("; ");
         let log = options
             .frame_log
             .as_ref()
@@ -440,8 +442,21 @@ impl ExplorerApp {
         &self.title
     }
 
-    /// Writes the scene for the next session (eframe asks on exit and every 30 s); a failure
-    /// shows in the status line and on stderr, and the last good session file stays.
+    /// Writes the session file once an edit has settled ([`saved::SETTLE_SECONDS`] without a
+    /// change), asking for a frame then, so an edit survives a `kill` even when no event
+    /// follows it.
+    fn save_session_soon(&mut self, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.time);
+        match self.saved.as_mut().and_then(|saved| saved.pending(&self.scene, now)) {
+            Some(wait) if wait <= 0.0 => self.save_session(),
+            Some(wait) => ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait)),
+            None => {}
+        }
+    }
+
+    /// Writes the scene for the next session (soon after each edit, and when eframe asks: on
+    /// exit and every 30 s); a failure shows in the status line and on stderr, and the last
+    /// good session file stays.
     pub fn save_session(&mut self) {
         let edited = self.scene != self.initial_scene;
         if let Some(saved) = self.saved.as_mut()
@@ -712,6 +727,7 @@ impl eframe::App for ExplorerApp {
             self.load_file();
         }
         self.dialog_answered();
+        self.save_session_soon(&ctx);
         // Neither panel is filled: the window's clear colour is the panel colour already, and
         // lavapipe would shade those pixels again (the view's panel under the picture, too).
         let unfilled = |frame: egui::Frame| frame.fill(egui::Color32::TRANSPARENT);
@@ -808,6 +824,23 @@ fn wgpu_options() -> eframe::egui_wgpu::WgpuConfiguration {
     }
 }
 
+/// Largest eframe state file (`app.ron`: the window, egui's memory, the recent files) read.
+const MAX_STATE_BYTES: u64 = 16 << 20;
+/// The file that reads as empty and takes any write.
+const NULL_DEVICE: &str = if cfg!(windows) { "NUL" } else { "/dev/null" };
+
+/// Why eframe's state file must not be read, if so: a FIFO would hang the start (and its
+/// write at exit), and a device or a huge file would be read without end. The file is left as
+/// it is; the note says what is not kept.
+fn refused_state() -> Option<String> {
+    let path = eframe::storage_dir(APP_ID)?.join("app.ron");
+    let why = crate::io::check_regular(&path, MAX_STATE_BYTES).err()?;
+    Some(format!(
+        "the window's state {} is not read ({why}) and left as it is: the window's size, the recent files and the panel's layout are not kept this session",
+        path.display()
+    ))
+}
+
 /// Opens the window; returns an error (for one line on stderr) when there is no display.
 pub fn run(options: Options) -> anyhow::Result<()> {
     let scene_file = options.scene.as_deref().map(|path| ("--scene", path));
@@ -832,8 +865,15 @@ pub fn run(options: Options) -> anyhow::Result<()> {
         );
     }
     let ephemeral = options.ephemeral || options.screenshot.is_some();
-    let options = Options { ephemeral, ..options };
+    let state_note = refused_state();
+    let options = Options {
+        ephemeral,
+        start_note: state_note.clone().unwrap_or_default(),
+        ..options
+    };
     let native = eframe::NativeOptions {
+        // eframe reads its state with no check: refused, it reads and writes the null device.
+        persistence_path: state_note.map(|_| PathBuf::from(NULL_DEVICE)),
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
             .with_title("shading-explorer"),
