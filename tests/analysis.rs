@@ -88,7 +88,10 @@ fn oversized_grids_are_refused_before_drawing() {
     })
     .expect_err("3 cells of 64 million pixels");
     assert_eq!(drawn, 0, "no cell drawn");
-    assert!(e.contains("3 cells of 8000x8000 make 192000000 pixels"), "{e}");
+    assert!(
+        e.contains("3 cells of 8000x8000 make a picture of 24000x8054 pixels with its captions"),
+        "{e}"
+    );
     let (grid, count) = render_grid(&scene, "sphere", &varies, (40, 30), |_, w, h| {
         Ok(image::RgbaImage::new(w, h))
     })

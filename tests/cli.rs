@@ -645,7 +645,7 @@ fn limits_refuse_oversized_input_with_the_numbers() {
         "--size".as_ref(),
         "8192x8192".as_ref(),
     ]);
-    assert!(error.contains("200 cells of 8192x8192"), "{error}");
+    assert!(error.contains("200 cells of 8192x8192 make a picture of"), "{error}");
     assert!(!png.exists(), "nothing written");
     std::fs::remove_dir_all(dir).ok();
 }
@@ -1083,5 +1083,70 @@ fn a_fifo_a_directory_or_a_device_as_the_scene_is_refused_at_once() {
         );
         assert!(!png.exists(), "nothing written");
     }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// Every grid limit is checked before a cell is built, on the picture as written (captions and
+/// title counted): a 20000 x 20000 grid, 8192 one-pixel rows and the gallery at 8192x8192 in
+/// one column are each refused at once, with the limit and the value.
+#[test]
+fn grid_limits_are_checked_before_any_cell_is_built() {
+    let dir = scratch("grid-limits");
+    let png = dir.join("grid.png");
+    let values = |n: usize| (1..=n).map(|v| v.to_string()).collect::<Vec<_>>().join(",");
+    let many = values(20000);
+    let refused = |args: &[&str]| {
+        let mut command = binary();
+        command.args(args).arg("-o").arg(&png);
+        let out = output_within(command, 30);
+        assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let error = refused(&[
+        "compare",
+        "--vary",
+        &format!("objects[0].material.shininess={many}"),
+        "--vary",
+        &format!("exposure={many}"),
+        "--size",
+        "1x1",
+    ]);
+    assert!(
+        error.contains("400000000 cells, over the grid's limit of 4096 cells"),
+        "{error}"
+    );
+    let error = refused(&[
+        "compare",
+        "--vary",
+        "model=phong",
+        "--vary",
+        &format!("objects[0].material.shininess={}", values(8192)),
+        "--size",
+        "8192x1",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(error.contains("8192 cells"), "{error}");
+    let error = refused(&[
+        "compare",
+        "--vary",
+        "model=phong",
+        "--vary",
+        &format!("objects[0].material.shininess={}", values(4000)),
+        "--size",
+        "8192x1",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(
+        error.contains("make a picture of 8192x100030 pixels with its captions, over the grid's budget of 67108864"),
+        "{error}"
+    );
+    let error = refused(&["gallery", "--size", "8192x8192", "--columns", "1", "--backend", "cpu"]);
+    assert!(
+        error.contains("9 cells of 8192x8192 make a picture of 8192x73974 pixels with its captions, over the grid's budget of 67108864"),
+        "{error}"
+    );
+    assert!(!png.exists(), "nothing written");
     std::fs::remove_dir_all(dir).ok();
 }

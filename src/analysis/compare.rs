@@ -203,14 +203,47 @@ pub fn cells(scene: &Scene, varies: &[Vary]) -> Result<(usize, Vec<(Scene, Strin
     Ok((columns.values.len(), out))
 }
 
-/// Most pixels a comparison grid may hold (cells times cell size): 64 million, about 450 MB
-/// with the cells' own images.
+/// Most pixels a comparison grid's picture may hold, its title and captions counted: 64
+/// million, about 450 MB with the cells' own images.
 pub const MAX_GRID_PIXELS: u64 = 64 << 20;
+/// Most cells a comparison grid may hold (each is a scene of its own before it is drawn).
+pub const MAX_GRID_CELLS: u64 = 4096;
+
+/// How many columns and cells the grid of `varies` has, counted from the values alone: the
+/// first `Vary` runs along columns, the second (if any) along rows.
+fn grid_shape(varies: &[Vary]) -> Result<(usize, u64), String> {
+    match varies {
+        [a] => Ok((a.values.len(), a.values.len() as u64)),
+        [a, b] => Ok((a.values.len(), a.values.len() as u64 * b.values.len() as u64)),
+        _ => Err("give one or two --vary options".to_owned()),
+    }
+}
+
+/// Refuses, before anything is built, a grid of `count` cells of `size`, `columns` wide,
+/// over [`MAX_GRID_CELLS`] or whose picture (title and captions counted) is over
+/// [`MAX_GRID_PIXELS`]; the message names the limit and the value.
+pub fn check_grid(count: u64, columns: usize, (w, h): (u32, u32)) -> Result<(), String> {
+    if count > MAX_GRID_CELLS {
+        return Err(format!(
+            "{count} cells, over the grid's limit of {MAX_GRID_CELLS} cells; use fewer values"
+        ));
+    }
+    let columns = columns.max(1) as u64;
+    let width = u64::from(w) * columns;
+    let height = u64::from(TITLE_HEIGHT) + count.div_ceil(columns) * (u64::from(h) + u64::from(CAPTION_HEIGHT));
+    if width * height > MAX_GRID_PIXELS {
+        return Err(format!(
+            "{count} cells of {w}x{h} make a picture of {width}x{height} pixels with its captions, \
+             over the grid's budget of {MAX_GRID_PIXELS}; use fewer values or a smaller size"
+        ));
+    }
+    Ok(())
+}
 
 /// The captioned grid of `scene` (named `name` in the heading) under `varies`, each cell
 /// `size` and drawn by `render`, and the number of cells: what `compare` writes and the app's
-/// comparison window shows. Refused before anything is drawn when the grid is over
-/// [`MAX_GRID_PIXELS`] or a cell over the frame's triangle budget.
+/// comparison window shows. Refused before any cell is built when the grid is over its limits
+/// ([`check_grid`]), and before any is drawn when a cell is over the frame's triangle budget.
 pub fn render_grid(
     scene: &Scene,
     name: &str,
@@ -218,15 +251,9 @@ pub fn render_grid(
     (w, h): (u32, u32),
     mut render: impl FnMut(&Scene, u32, u32) -> Result<image::RgbaImage, String>,
 ) -> Result<(image::RgbImage, usize), String> {
+    let (columns, count) = grid_shape(varies)?;
+    check_grid(count, columns, (w, h))?;
     let (columns, cells) = cells(scene, varies)?;
-    let pixels = cells.len() as u64 * u64::from(w) * u64::from(h);
-    if pixels > MAX_GRID_PIXELS {
-        return Err(format!(
-            "{} cells of {w}x{h} make {pixels} pixels, over the grid's budget of {MAX_GRID_PIXELS}; \
-             use fewer values or a smaller size",
-            cells.len()
-        ));
-    }
     for (cell, caption) in &cells {
         crate::render::check_frame_budget(cell, w, h).map_err(|e| format!("cell \"{caption}\": {e}"))?;
     }
@@ -254,7 +281,7 @@ pub fn grid_image(
     let (cw, ch) = images.first().map(image::RgbaImage::dimensions).ok_or("no cells")?;
     let rows = images.len().div_ceil(columns);
     let (w, h) = (cw * columns as u32, TITLE_HEIGHT + rows as u32 * (ch + CAPTION_HEIGHT));
-    let mut canvas = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    let mut canvas = white_canvas(w, h)?;
     for (k, cell) in images.iter().enumerate() {
         let (x0, y0) = (
             (k % columns) as u32 * cw,
@@ -284,6 +311,18 @@ pub fn grid_image(
         );
     }
     Ok(canvas)
+}
+
+/// A white picture of `w` x `h`, or an error (not an abort) when its memory cannot be had.
+fn white_canvas(w: u32, h: u32) -> Result<image::RgbImage, String> {
+    let bytes = u64::from(w) * u64::from(h) * 3;
+    let mut data = Vec::new();
+    usize::try_from(bytes)
+        .ok()
+        .and_then(|n| data.try_reserve_exact(n).ok())
+        .ok_or_else(|| format!("cannot get {} MB for the {w}x{h} grid", bytes >> 20))?;
+    data.resize(data.capacity(), 255);
+    Ok(image::RgbImage::from_raw(w, h, data).expect("the buffer holds w x h pixels"))
 }
 
 /// The heading for a grid of `scene` named `name` under `varies`.

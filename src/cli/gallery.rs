@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::{BackendChoice, parse_size, render_image};
-use crate::analysis::compare::grid_image;
+use crate::analysis::compare::{check_grid, grid_image};
 use crate::scene::{GALLERY, gallery_scene};
 
 /// Arguments of `gallery`.
@@ -23,14 +23,18 @@ pub struct GalleryArgs {
 }
 
 /// Renders every case of the app's failure gallery and writes the captioned grid; nothing is
-/// written on failure.
+/// written on failure, and a grid over its limits is refused before anything is drawn.
 pub fn gallery(args: &GalleryArgs) -> anyhow::Result<String> {
     let scenes = (0..GALLERY.len())
         .map(gallery_scene)
         .collect::<Result<Vec<_>, String>>()
         .map_err(anyhow::Error::msg)?;
-    let mut gpu = args.renderer.open()?;
     let (w, h) = args.size;
+    check_grid(GALLERY.len() as u64, args.columns as usize, (w, h)).map_err(anyhow::Error::msg)?;
+    for (scene, (name, _)) in scenes.iter().zip(GALLERY) {
+        crate::render::check_frame_budget(scene, w, h).map_err(|e| anyhow::anyhow!("case \"{name}\": {e}"))?;
+    }
+    let mut gpu = args.renderer.open()?;
     let images = scenes
         .iter()
         .map(|scene| render_image(gpu.as_mut(), scene, w, h))
