@@ -293,18 +293,19 @@ fn a_join_seen_from_the_spouts_side_is_decided_by_the_patches_too() {
 
 #[test]
 fn picking_at_a_join_finds_the_part_in_front() {
-    // At (170, 150) the body lies 0.0003 units in front of the spout along the view ray, and
+    // At (213, 150) the body lies 0.0003 units in front of the spout along the view ray, and
     // the spout's chord in front of the body's: the pick skips the hidden spout, as the
     // renderers do, and finds the truth's point: its depth within 2.5e-5, a third of the
-    // 7.6e-5 that 0.0003 units along the ray make there (1.2e-5 off: one Newton step).
+    // 7.6e-5 that 0.0003 units along the ray make there (1.2e-5 off: one Newton step). At
+    // 342x256, just over 4:3, the camera's own framing: a square picture would widen it.
     let scene = shipped("teapot.toml");
-    let (w, h) = (256, 256);
+    let (w, h) = (342, 256);
     let truth = ground_truth(&scene, w, h);
     let view = shading_explorer::render::View::new(&scene, w, h);
     let (object, position, _) =
-        shading_explorer::render::pick(&scene, &view, 170.5, 150.5).expect("the teapot is there");
+        shading_explorer::render::pick(&scene, &view, 213.5, 150.5).expect("the teapot is there");
     let clip = view.clip(position);
-    let depth = truth.depth[(150 * w + 170) as usize];
+    let depth = truth.depth[(150 * w + 213) as usize];
     assert_eq!(object, 0);
     assert!(
         (clip.z / clip.w - depth).abs() < 2.5e-5,

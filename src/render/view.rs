@@ -5,6 +5,33 @@ use glam::{Mat4, Vec3, Vec4};
 use super::cull::shape_radius;
 use crate::scene::{Projection, Scene};
 
+/// The aspect a scene's camera is framed for: a narrower picture widens its field of view
+/// until it shows across as much of the objects as a picture of this aspect would.
+pub const DESIGN_ASPECT: f32 = 4.0 / 3.0;
+
+/// The half height of the view (the tangent of half the vertical field of view, or half the
+/// orthographic height) for a picture of `aspect`: the camera's `half`, widened where the
+/// picture is narrower than [`DESIGN_ASPECT`] and the objects reach past its sides, so that
+/// it shows across what a picture of the design aspect shows of them, and never more.
+fn fitted_half_height(scene: &Scene, view_from_world: Mat4, half: f32, aspect: f32) -> f32 {
+    if aspect >= DESIGN_ASPECT {
+        return half;
+    }
+    let perspective = scene.camera.projection == Projection::Perspective;
+    let mut across = 0.0f32;
+    for object in &scene.objects {
+        let radius = shape_radius(object.shape) * object.transform().max_scale();
+        let centre = view_from_world.transform_point3(object.translate);
+        let depth = -centre.z;
+        if perspective && depth <= radius {
+            continue;
+        }
+        let reach = centre.x.abs() + radius;
+        across = across.max(if perspective { reach / (depth - radius) } else { reach });
+    }
+    half.max(across.min(half * DESIGN_ASPECT) / aspect)
+}
+
 /// The camera for one image: matrices, and the numbers the level of detail needs.
 #[derive(Clone, Copy, Debug)]
 pub struct View {
@@ -48,18 +75,18 @@ impl View {
         let (clip_from_view, pixels_per_unit) = match camera.projection {
             Projection::Perspective => {
                 let near = near.max(far * 1e-4) * 0.99;
-                let fov = camera.fov_y_deg.to_radians();
-                (
-                    Mat4::perspective_rh(fov, aspect, near, far),
-                    0.5 * height as f32 / (0.5 * fov).tan(),
-                )
+                let half = (0.5 * camera.fov_y_deg.to_radians()).tan();
+                let half = fitted_half_height(scene, view_from_world, half, aspect);
+                let fov = 2.0 * half.atan();
+                (Mat4::perspective_rh(fov, aspect, near, far), 0.5 * height as f32 / half)
             }
             Projection::Orthographic => {
-                let (half_h, half_w) = (0.5 * camera.ortho_height, 0.5 * camera.ortho_height * aspect);
+                let half_h = fitted_half_height(scene, view_from_world, 0.5 * camera.ortho_height, aspect);
+                let half_w = half_h * aspect;
                 let near = near - 0.01 * (far - near).abs() - 1e-3;
                 (
                     Mat4::orthographic_rh(-half_w, half_w, -half_h, half_h, near, far),
-                    height as f32 / camera.ortho_height,
+                    0.5 * height as f32 / half_h,
                 )
             }
         };
@@ -134,5 +161,70 @@ impl View {
                 radius * self.pixels_per_unit / depth
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The largest |x| in normalized device coordinates that any object's bounding sphere
+    /// reaches (its centre plus its radius across, projected at the centre's depth).
+    fn widest_reach(scene: &Scene, view: &View) -> f32 {
+        let right = view.forward.cross(scene.camera.up).normalize();
+        scene
+            .objects
+            .iter()
+            .map(|o| {
+                let radius = shape_radius(o.shape) * o.transform().max_scale();
+                [-radius, radius]
+                    .iter()
+                    .map(|r| view.clip_from_world.project_point3(o.translate + *r * right).x.abs())
+                    .fold(0.0f32, f32::max)
+            })
+            .fold(0.0, f32::max)
+    }
+
+    #[test]
+    fn a_narrow_picture_widens_the_view_until_the_objects_fit_across() {
+        let mut scene = Scene::default();
+        // Far enough back that every object's bounding sphere fits across at 4:3.
+        scene.camera.eye = Vec3::new(0.0, 0.0, 8.0);
+        let reach = widest_reach(&scene, &View::new(&scene, 800, 600));
+        assert!(reach < 1.0, "the scene fits across at 4:3: {reach}");
+        for (w, h) in [(584, 683), (400, 800), (300, 1000)] {
+            let reach = widest_reach(&scene, &View::new(&scene, w, h));
+            assert!(reach < 1.0, "at {w}x{h} an object reaches {reach} across");
+        }
+        // The default camera is closer: the teapot's bounding sphere reaches past the sides at
+        // 4:3 too, and a narrow picture shows across as much as 4:3 does.
+        let scene = Scene::default();
+        let design = widest_reach(&scene, &View::new(&scene, 800, 600));
+        let narrow = widest_reach(&scene, &View::new(&scene, 584, 683));
+        assert!((narrow - design).abs() < 1e-3, "{narrow} against {design} at 4:3");
+    }
+
+    #[test]
+    fn a_picture_at_the_design_aspect_or_wider_keeps_the_cameras_view() {
+        let scene = Scene::default();
+        for (w, h) in [(800, 600), (1280, 720), (2000, 500)] {
+            let view = View::new(&scene, w, h);
+            let half = (0.5 * scene.camera.fov_y_deg.to_radians()).tan();
+            let expected = 0.5 * h as f32 / half;
+            assert!((view.pixels_per_unit - expected).abs() < 1e-3 * expected, "{w}x{h}");
+        }
+    }
+
+    #[test]
+    fn a_close_up_is_never_widened_past_what_the_design_aspect_shows() {
+        let mut scene = Scene::default();
+        // Close enough that the objects reach past the sides even at 4:3.
+        scene.camera.eye = Vec3::new(0.0, 0.0, 2.5);
+        let (w, h) = (500, 750);
+        let view = View::new(&scene, w, h);
+        let half = (0.5 * scene.camera.fov_y_deg.to_radians()).tan();
+        let widest = half * DESIGN_ASPECT / (w as f32 / h as f32);
+        let shown = 0.5 * h as f32 / view.pixels_per_unit;
+        assert!((shown - widest).abs() < 1e-4, "shows across {shown}, at most {widest}");
     }
 }
