@@ -1011,7 +1011,7 @@ fn a_dropped_scene_loads_names_the_title_and_asks_before_discarding_edits() {
     assert_eq!(harness.state().scene.model, Model::Blinn, "the edit is kept");
     harness.state_mut().load_file();
     harness.run();
-    harness.get_by_label("Discard and load").click();
+    harness.get_by_label("Discard and open").click();
     harness.run();
     assert_eq!(
         harness.state().scene.objects[0].shape,
@@ -1234,4 +1234,63 @@ fn a_collapsed_section_stays_collapsed_in_the_next_session() {
         next.query_by_role_and_label(Role::Slider, "α").is_some(),
         "Material stays open"
     );
+}
+
+#[test]
+fn built_in_scenes_open_untitled_reset_the_view_aids_and_ask_over_unsaved_edits() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    // A shipped scene writes its preset's values out: it is not "(modified)".
+    let teapot = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/teapot.toml");
+    harness.state_mut().file_path = teapot.display().to_string();
+    harness.state_mut().load_file();
+    harness.run();
+    let combo = harness.get_by_role_and_label(Role::ComboBox, "preset");
+    assert_eq!(combo.value().as_deref(), Some("chrome"), "{combo:?}");
+    // A gallery case replaces it untitled: Ctrl+S can no longer write over teapot.toml.
+    let before = std::fs::read(&teapot).expect("the shipped scene");
+    harness.state_mut().hedgehog.shown = true;
+    open_more(&mut harness);
+    harness.get_by_role_and_label(Role::ComboBox, "failure gallery").click();
+    harness.run();
+    harness.get_by_label("Gouraud at 8 bands, α = 200").click();
+    harness.run();
+    assert!(
+        harness.state().file_path.is_empty(),
+        "untitled: {}",
+        harness.state().file_path
+    );
+    assert!(
+        harness.state().window_title().starts_with("untitled"),
+        "{}",
+        harness.state().window_title()
+    );
+    assert!(
+        !harness.state().hedgehog.shown,
+        "the hedgehog was about the scene that went"
+    );
+    harness.state_mut().scene.exposure = 2.0;
+    harness.run();
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    harness.run();
+    assert_eq!(
+        std::fs::read(&teapot).expect("still there"),
+        before,
+        "the shipped file is untouched"
+    );
+    assert!(
+        harness.state().status.contains("untitled"),
+        "{}",
+        harness.state().status
+    );
+    // With that edit unsaved, a layout asks first; Cancel keeps the edited scene.
+    click_in_panel(&mut harness, "Red Book plate");
+    harness.get_by_label("Cancel").click();
+    harness.run();
+    assert_eq!(harness.state().scene.exposure, 2.0, "kept");
+    assert_eq!(harness.state().scene.objects.len(), 1, "still the gallery case");
+    click_in_panel(&mut harness, "Red Book plate");
+    harness.get_by_label("Discard and open").click();
+    harness.run();
+    assert_eq!(harness.state().scene.objects.len(), 24, "the plate");
 }

@@ -25,6 +25,32 @@ pub use dialog::{FileDialogs, Purpose};
 pub use studies::{CompareWindow, SpeedWindow};
 pub use viewport::{Quality, SETTLE, Viewport, orbit};
 
+/// A scene to put in place of the one being edited.
+pub enum Replacement {
+    /// The scene file at this path.
+    File(PathBuf),
+    /// A built-in scene (a layout or a gallery case), opened untitled.
+    Untitled {
+        /// The scene.
+        scene: Scene,
+        /// What it is called in the panel ("Teapot", a gallery case's name).
+        name: String,
+        /// The gallery's one-line explanation, if it is a case.
+        explanation: String,
+    },
+}
+
+impl Replacement {
+    /// How the question over unsaved edits names it.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        match self {
+            Replacement::File(path) => path.display().to_string(),
+            Replacement::Untitled { name, .. } => format!("\"{name}\""),
+        }
+    }
+}
+
 /// Key under which the scene is persisted (as scene-file TOML).
 const STORAGE_KEY: &str = "scene";
 /// The app's name for eframe: its window and its data folder.
@@ -107,8 +133,8 @@ pub struct ExplorerApp {
     scene_file: Option<Arc<str>>,
     /// The title last sent to the window.
     title: String,
-    /// A load that waits for the user to discard unsaved edits.
-    pending_load: Option<PathBuf>,
+    /// A scene replacement that waits for the user to discard unsaved edits.
+    pending: Option<Replacement>,
     /// The native Open and Save dialogs.
     pub dialogs: dialog::FileDialogs,
     /// Whether this system can show them (checked once at start).
@@ -239,7 +265,7 @@ impl ExplorerApp {
             clean: editing::Edit(Arc::new(scene.clone())),
             scene_file: options.scene.as_ref().map(|p| Arc::from(p.display().to_string())),
             title: String::new(),
-            pending_load: None,
+            pending: None,
             dialogs: dialog::FileDialogs::default(),
             dialogs_available: dialog::available(),
             panel_shown: true,
@@ -271,23 +297,55 @@ impl ExplorerApp {
         }
     }
 
-    /// Replaces the scene (after loading a file or a layout) and its home camera.
+    /// Replaces the scene (after loading a file or a layout) and its home camera, and puts the
+    /// view aids (the hedgehog, the inspected point, the A/B view) back to off: they were
+    /// about the scene that went.
     pub fn set_scene(&mut self, scene: Scene) {
         self.explanation.clear();
         self.home_camera = scene.camera;
         self.scene = scene;
         self.selected_object = 0;
         self.selected_light = 0;
+        self.hedgehog.shown = false;
+        self.hedgehog.raw = false;
+        self.ab.mode = AbMode::Off;
+        if let Some(viewport) = self.viewport.as_mut() {
+            viewport.inspected = None;
+        }
     }
 
     /// Loads the scene in the file box; a bad file leaves the current scene and shows why.
     /// With unsaved edits it first asks whether to discard them.
     pub fn load_file(&mut self) {
-        let path = PathBuf::from(&self.file_path);
+        self.replace(Replacement::File(PathBuf::from(&self.file_path)));
+    }
+
+    /// Replaces the scene by `replacement`, first asking whether to discard unsaved edits.
+    pub fn replace(&mut self, replacement: Replacement) {
         if self.unsaved() {
-            self.pending_load = Some(path);
+            self.pending = Some(replacement);
         } else {
-            self.load_now(&path);
+            self.replace_now(replacement);
+        }
+    }
+
+    /// Replaces the scene at once: a file is loaded and named; a built-in scene comes untitled,
+    /// so that Save never writes it over the file that was open (or a shipped one).
+    fn replace_now(&mut self, replacement: Replacement) {
+        match replacement {
+            Replacement::File(path) => self.load_now(&path),
+            Replacement::Untitled {
+                scene,
+                name,
+                explanation,
+            } => {
+                self.file_path.clear();
+                self.scene_file = None;
+                self.clean = editing::Edit(Arc::new(scene.clone()));
+                self.set_scene(scene);
+                self.explanation = explanation;
+                self.status = format!("{name}, untitled: \"Save as…\" or a name in the file box keeps it");
+            }
         }
     }
 
@@ -395,24 +453,29 @@ impl ExplorerApp {
             }
         });
         self.help_open = open;
-        if let Some(path) = self.pending_load.clone() {
+        if let Some(pending) = self.pending.take() {
+            let mut answer = None;
             egui::Window::new("Discard unsaved edits?")
                 .collapsible(false)
                 .show(ctx, |ui| {
                     ui.label(format!(
-                        "Loading {} replaces the scene, whose edits are not saved.",
-                        path.display()
+                        "Opening {} replaces the scene, whose edits are not saved.",
+                        pending.describe()
                     ));
                     ui.horizontal(|ui| {
-                        if ui.button("Discard and load").clicked() {
-                            self.pending_load = None;
-                            self.load_now(&path);
+                        if ui.button("Discard and open").clicked() {
+                            answer = Some(true);
                         }
                         if ui.button("Cancel").clicked() {
-                            self.pending_load = None;
+                            answer = Some(false);
                         }
                     });
                 });
+            match answer {
+                Some(true) => self.replace_now(pending),
+                Some(false) => {}
+                None => self.pending = Some(pending),
+            }
         }
         let title = editing::title(self.scene_file.as_deref(), self.unsaved());
         if title != self.title {
@@ -454,6 +517,12 @@ impl ExplorerApp {
 
     /// Saves the scene to the file box's path.
     pub fn save_file(&mut self) {
+        if self.file_path.trim().is_empty() {
+            self.status =
+                "not saved: the scene is untitled; type a file name in the Scene file box or use \"Save as…\""
+                    .to_owned();
+            return;
+        }
         if let Err(e) = self.scene.validate() {
             self.status = format!("not saved: {e}");
             return;

@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use super::dialog::Purpose;
-use super::{ExplorerApp, LAYOUTS};
+use super::{ExplorerApp, LAYOUTS, Replacement};
 use crate::geometry::NormalMethod;
 use crate::scene::{
     self, LightSpec, LightTermSwitches, MAX_LIGHTS, MAX_OBJECTS, MAX_TESSELLATION, MIN_TESSELLATION, MaterialSpec,
@@ -154,10 +154,11 @@ fn studies_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
             });
         if let Some(i) = chosen {
             match scene::gallery_scene(i) {
-                Ok(scene) => {
-                    app.set_scene(scene);
-                    app.explanation = scene::explanation(scene::GALLERY[i].1).to_owned();
-                }
+                Ok(scene) => app.replace(Replacement::Untitled {
+                    scene,
+                    name: scene::GALLERY[i].0.to_owned(),
+                    explanation: scene::explanation(scene::GALLERY[i].1).to_owned(),
+                }),
                 Err(e) => app.status = e,
             }
         }
@@ -654,7 +655,11 @@ fn objects_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
                     scene::parse(text, name)
                 };
                 match layout {
-                    Ok(layout) => app.set_scene(layout),
+                    Ok(scene) => app.replace(Replacement::Untitled {
+                        scene,
+                        name: name.to_owned(),
+                        explanation: String::new(),
+                    }),
                     Err(e) => app.status = e.to_string(),
                 }
             }
@@ -854,11 +859,9 @@ fn material_ui(ui: &mut egui::Ui, spec: &mut MaterialSpec, in_file: Option<(crat
         .unwrap_or_else(|| scene::preset_material(scene::DEFAULT_PRESET).expect("the default preset exists"));
     let current = spec.preset.clone().unwrap_or_else(|| scene::DEFAULT_PRESET.to_owned());
     let mut chosen = current.clone();
-    // Modified: any field set over the preset's own.
-    let modified = MaterialSpec {
-        preset: None,
-        ..spec.clone()
-    } != MaterialSpec::default();
+    // Modified: a value other than the preset's own (a shipped scene that writes the preset's
+    // values out in full is not).
+    let modified = scene::preset_material(&current).is_none_or(|preset| preset != material);
     let shown = if modified {
         format!("{current} (modified)")
     } else {
