@@ -63,9 +63,9 @@ fn light_lines(
         ),
     };
     let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
-    let (lobe, cosine, exponent) = match model {
-        Model::Phong => ("(v·r)^α", terms.v_dot_r, material.shininess),
-        Model::Blinn => ("(n·h)^β", terms.n_dot_h, material.halfway_exponent),
+    let (lobe, cosine) = match model {
+        Model::Phong => ("(v·r)^α", terms.v_dot_r),
+        Model::Blinn => ("(n·h)^β", terms.n_dot_h),
     };
     let ambient_factor = match convention {
         Convention::OpenGl => "f(d) k_a I_a",
@@ -84,38 +84,153 @@ fn light_lines(
     if let Some(case) = contract_case(terms, material, model) {
         lines.push(format!("  contract: {case}"));
     }
-    let lit = terms.n_dot_l.is_some_and(|c| c > 0.0);
     for (c, name) in ["R", "G", "B"].iter().enumerate() {
-        let (ka, kd, ks) = (material.ambient[c], material.diffuse[c], material.specular[c]);
-        let (ia, id, is) = (light.ambient[c], light.diffuse[c], light.specular[c]);
-        let diffuse_part = if lit {
-            format!("{}·{}·{}", short(kd), short(id), dot(terms.n_dot_l))
-        } else {
-            "0".to_owned()
-        };
-        let specular_part = if lit {
+        lines.push(format!("  {name}: {}", channel_sum(c, light, terms, material, model)));
+    }
+    lines
+}
+
+/// Channel `c` of one light's terms with the numbers substituted and summed:
+/// "0.2·0.2 + 1·(0.8·1·0.877 + 0.8·1·0.9985^32) = 0.04 + 0.7016 + 0.7635 = 1.505".
+fn channel_sum(c: usize, light: &Light, terms: &LightTerms, material: &Material, model: Model) -> String {
+    let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
+    let (cosine, exponent) = match model {
+        Model::Phong => (terms.v_dot_r, material.shininess),
+        Model::Blinn => (terms.n_dot_h, material.halfway_exponent),
+    };
+    let lit = terms.n_dot_l.is_some_and(|c| c > 0.0);
+    let (ka, kd, ks) = (material.ambient[c], material.diffuse[c], material.specular[c]);
+    let (ia, id, is) = (light.ambient[c], light.diffuse[c], light.specular[c]);
+    let (diffuse_part, specular_part) = if lit {
+        (
+            format!("{}·{}·{}", short(kd), short(id), dot(terms.n_dot_l)),
             format!(
                 "{}·{}·{}^{}",
                 short(ks),
                 short(is),
                 dot(cosine.map(|c| c.max(0.0))),
                 short(exponent)
-            )
+            ),
+        )
+    } else {
+        ("0".to_owned(), "0".to_owned())
+    };
+    format!(
+        "{}·{} + {}·({diffuse_part} + {specular_part}) = {} + {} + {} = {}",
+        short(ka),
+        short(ia),
+        short(terms.attenuation),
+        short(terms.ambient[c]),
+        short(terms.diffuse[c]),
+        short(terms.specular[c]),
+        short(terms.ambient[c] + terms.diffuse[c] + terms.specular[c])
+    )
+}
+
+/// The lecture's sum at the point in large type's few lines: the model's equation, then per
+/// light its f(d) and cosines and the channels with their numbers (one line where R, G and B
+/// agree), and the total with its 8-bit colour.
+#[must_use]
+pub fn equation(
+    lights: &[Light],
+    material: &Material,
+    global_ambient: Vec3,
+    model: Model,
+    convention: Convention,
+    breakdown: &Breakdown,
+) -> Vec<String> {
+    let (lobe, name) = match model {
+        Model::Phong => ("max(v·r, 0)^α", "v·r"),
+        Model::Blinn => ("max(n·h, 0)^β", "n·h"),
+    };
+    let ambient = match convention {
+        Convention::Lecture => "k_a I_a + f(d) (",
+        Convention::OpenGl => "f(d) (k_a I_a + ",
+    };
+    let mut lines = vec![format!(
+        "I = e + k_a A + Σ [{ambient}k_d I_d max(l·n, 0) + k_s I_s {lobe})]"
+    )];
+    for (k, (light, terms)) in lights.iter().zip(&breakdown.lights).enumerate() {
+        let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
+        let cosine = if model == Model::Phong {
+            terms.v_dot_r
         } else {
-            "0".to_owned()
+            terms.n_dot_h
         };
         lines.push(format!(
-            "  {name}: {}·{} + {}·({diffuse_part} + {specular_part}) = {} + {} + {} = {}",
-            short(ka),
-            short(ia),
+            "light {k}: f(d) = {}, l·n = {}, {name} = {}",
             short(terms.attenuation),
-            short(terms.ambient[c]),
-            short(terms.diffuse[c]),
-            short(terms.specular[c]),
-            short(terms.ambient[c] + terms.diffuse[c] + terms.specular[c])
+            dot(terms.n_dot_l),
+            dot(cosine)
         ));
+        let sums: Vec<String> = (0..3).map(|c| channel_sum(c, light, terms, material, model)).collect();
+        if sums.iter().all(|s| *s == sums[0]) {
+            lines.push(format!("  R = G = B: {}", sums[0]));
+        } else {
+            lines.extend(["R", "G", "B"].iter().zip(&sums).map(|(c, s)| format!("  {c}: {s}")));
+        }
     }
+    let rgb = |v: Vec3| format!("({}, {}, {})", short(v.x), short(v.y), short(v.z));
+    let [r, g, b, _] = crate::render::to_rgba8(breakdown.color);
+    lines.push(format!(
+        "I = {} + Σ = {} -> 8-bit ({r}, {g}, {b})",
+        rgb(material.emission + material.ambient * global_ambient),
+        rgb(breakdown.unclamped)
+    ));
     lines
+}
+
+/// Computing Reflection Direction with the numbers: r = 2(l·n)n − l.
+#[must_use]
+pub fn reflection_line(terms: &LightTerms) -> String {
+    match (terms.l, terms.n, terms.n_dot_l, terms.r) {
+        (Some(l), Some(n), Some(ln), Some(r)) => format!(
+            "r = 2(l·n)n − l = 2·{}·{} − {} = {}",
+            short(ln),
+            vector_text(Some(n)),
+            vector_text(Some(l)),
+            vector_text(Some(r))
+        ),
+        _ => "r = 2(l·n)n − l: undefined here (no l or no n)".to_owned(),
+    }
+}
+
+/// The Halfway Vector with the numbers: h = (l + v)/|l + v|.
+#[must_use]
+pub fn halfway_line(terms: &LightTerms) -> String {
+    match (terms.l, terms.v, terms.h) {
+        (Some(l), Some(v), Some(h)) => format!(
+            "h = (l + v)/|l + v| = {}/{} = {}",
+            vector_text(Some(l + v)),
+            short((l + v).length()),
+            vector_text(Some(h))
+        ),
+        (Some(_), Some(_), None) => "h = (l + v)/|l + v|: l = −v, so l + v = 0 and h is undefined".to_owned(),
+        _ => "h = (l + v)/|l + v|: undefined here (no l or no v)".to_owned(),
+    }
+}
+
+/// Plane Normals with the numbers: three of the plane's corners p0, p1, p2 (world) and
+/// n = (p2 − p0) × (p1 − p0)/|…|.
+#[must_use]
+pub fn plane_normal_lines([p0, p1, p2]: [Vec3; 3]) -> Vec<String> {
+    let cross = (p2 - p0).cross(p1 - p0);
+    vec![
+        format!(
+            "p0 = {}, p1 = {}, p2 = {}",
+            vector_text(Some(p0)),
+            vector_text(Some(p1)),
+            vector_text(Some(p2))
+        ),
+        format!(
+            "n = (p2 − p0) × (p1 − p0)/|…| = {} × {}/|…| = {}/{} = {}",
+            vector_text(Some(p2 - p0)),
+            vector_text(Some(p1 - p0)),
+            vector_text(Some(cross)),
+            short(cross.length()),
+            vector_text(cross.try_normalize())
+        ),
+    ]
 }
 
 /// The lecture's vectors at the point, as the overlay draws them: (kind, name, vector) for n
@@ -190,8 +305,8 @@ pub fn table(
 
 #[cfg(test)]
 mod tests {
-    use super::{short, table};
-    use crate::shading::{Convention, Light, LightKind, Lighting, Material, Model, Viewer, evaluate};
+    use super::{equation, halfway_line, plane_normal_lines, reflection_line, short, table};
+    use crate::shading::{Convention, Light, LightKind, LightTerms, Lighting, Material, Model, Viewer, evaluate};
     use glam::Vec3;
 
     /// The table for one directional light toward `toward`, the eye along +z, the normal +z.
@@ -248,6 +363,102 @@ mod tests {
         );
         let flat = table_for(Vec3::new(0.0, 1.0, 1.0), Model::Phong, 0.0);
         assert!(flat.iter().any(|l| l.contains("0^0 = 1")), "{flat:#?}");
+    }
+
+    #[test]
+    fn the_equation_sums_each_channel_once_where_they_agree() {
+        let lights = [Light {
+            kind: LightKind::Directional(Vec3::new(0.0, 1.0, 1.0)),
+            ambient: Vec3::splat(0.2),
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            attenuation: Vec3::X,
+        }];
+        let lighting = Lighting {
+            model: Model::Phong,
+            convention: Convention::Lecture,
+            viewer: Viewer::Infinite(Vec3::Z),
+            global_ambient: Vec3::ZERO,
+            lights: &lights,
+        };
+        let mut material = Material {
+            ambient: Vec3::splat(0.1),
+            diffuse: Vec3::splat(0.5),
+            specular: Vec3::splat(0.8),
+            emission: Vec3::ZERO,
+            shininess: 2.0,
+            halfway_exponent: 8.0,
+        };
+        let grey = evaluate(&lighting, &material, Vec3::ZERO, Vec3::Z);
+        let lines = equation(&lights, &material, Vec3::ZERO, Model::Phong, Convention::Lecture, &grey);
+        assert_eq!(
+            lines[0],
+            "I = e + k_a A + Σ [k_a I_a + f(d) (k_d I_d max(l·n, 0) + k_s I_s max(v·r, 0)^α)]"
+        );
+        assert_eq!(lines[1], "light 0: f(d) = 1, l·n = 0.7071, v·r = 0.7071");
+        assert_eq!(
+            lines[2],
+            "  R = G = B: 0.1·0.2 + 1·(0.5·1·0.7071 + 0.8·1·0.7071^2) = 0.02 + 0.3536 + 0.4 = 0.7736"
+        );
+        assert_eq!(
+            lines[3],
+            "I = (0, 0, 0) + Σ = (0.7736, 0.7736, 0.7736) -> 8-bit (197, 197, 197)"
+        );
+        material.diffuse.x = 1.0;
+        let red = evaluate(&lighting, &material, Vec3::ZERO, Vec3::Z);
+        let lines = equation(&lights, &material, Vec3::ZERO, Model::Phong, Convention::Lecture, &red);
+        assert!(lines[2].starts_with("  R: 0.1·0.2 + 1·(1·1·0.7071"), "{lines:#?}");
+        assert!(lines[3].starts_with("  G: 0.1·0.2 + 1·(0.5·1·0.7071"), "{lines:#?}");
+    }
+
+    #[test]
+    fn reflection_halfway_and_plane_normal_show_their_numbers() {
+        let (n, l, v) = (Vec3::Z, Vec3::new(0.6, 0.0, 0.8), Vec3::Z);
+        let terms = LightTerms {
+            l: Some(l),
+            v: Some(v),
+            n: Some(n),
+            n_dot_l: Some(0.8),
+            r: Some(2.0 * 0.8 * n - l),
+            h: Some((l + v).normalize()),
+            distance: None,
+            attenuation: 1.0,
+            v_dot_r: None,
+            n_dot_h: None,
+            ambient: Vec3::ZERO,
+            diffuse: Vec3::ZERO,
+            specular: Vec3::ZERO,
+        };
+        // r = 1.6·(0, 0, 1) − (0.6, 0, 0.8) = (−0.6, 0, 0.8); l + v = (0.6, 0, 1.8), |l + v| = 1.897.
+        assert_eq!(
+            reflection_line(&terms),
+            "r = 2(l·n)n − l = 2·0.8·(0, 0, 1) − (0.6, 0, 0.8) = (-0.6, 0, 0.8)"
+        );
+        assert_eq!(
+            halfway_line(&terms),
+            "h = (l + v)/|l + v| = (0.6, 0, 1.8)/1.897 = (0.3162, 0, 0.9487)"
+        );
+        let opposite = LightTerms {
+            l: Some(-v),
+            v: Some(v),
+            h: None,
+            ..terms
+        };
+        assert!(
+            halfway_line(&opposite).contains("l = −v"),
+            "{}",
+            halfway_line(&opposite)
+        );
+        // The floor's corners (−1, 0, −1), (1, 0, −1), (−1, 0, 1): (0, 0, 2) × (2, 0, 0) = (0, 4, 0).
+        let lines = plane_normal_lines([
+            Vec3::new(-1.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, -1.0),
+            Vec3::new(-1.0, 0.0, 1.0),
+        ]);
+        assert_eq!(
+            lines[1],
+            "n = (p2 − p0) × (p1 − p0)/|…| = (0, 0, 2) × (2, 0, 0)/|…| = (0, 4, 0)/4 = (0, 1, 0)"
+        );
     }
 
     #[test]

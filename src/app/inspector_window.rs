@@ -13,6 +13,8 @@ use crate::shading::Breakdown;
 
 /// Width of the inspector window, in points, where the view is wide enough for it.
 const WIDTH: f32 = 540.0;
+/// Size of the equation's type, in points.
+const BOARD_TEXT: f32 = 18.0;
 /// Side of the plane-of-incidence inset in the window, in points, at most.
 const INSET_SIDE: f32 = 220.0;
 /// The narrowest the window is made, in points.
@@ -27,6 +29,8 @@ struct Inspection {
     text: String,
     /// The readable table (see `inspector::table`).
     table: Vec<String>,
+    /// The lecture's sum, r, h and, for a plane, its normal, with the numbers (large type).
+    board: Vec<String>,
 }
 
 /// The inspector's state: what it shows and how.
@@ -37,6 +41,8 @@ pub struct InspectorWindow {
     pub diagram_only: bool,
     /// Whether the plane-of-incidence inset shows.
     pub hide_inset: bool,
+    /// Whether the equation in large type is hidden.
+    pub hide_board: bool,
     /// The point the window was last placed for (a new point places it anew).
     placed_for: Option<Probe>,
 }
@@ -86,6 +92,7 @@ impl InspectorWindow {
             table,
             breakdown,
             probe,
+            board,
             ..
         }) = &self.inspection
         else {
@@ -99,12 +106,13 @@ impl InspectorWindow {
             .open(&mut open)
             .default_width(width)
             .max_width(width)
-            .max_height(0.9 * view.height());
+            .resizable([true, false]);
         if new_point && let Some(at) = viewport.screen_position(probe.position) {
             window = window.current_pos(far_side(view, at, width));
         }
         let palette = Palette::current(ctx);
-        let (diagram_only, hide_inset) = (&mut self.diagram_only, &mut self.hide_inset);
+        let (diagram_only, hide_inset, hide_board) =
+            (&mut self.diagram_only, &mut self.hide_inset, &mut self.hide_board);
         window.show(ctx, |ui| {
             ui.horizontal(|ui| {
                 ui.checkbox(diagram_only, "diagram only")
@@ -113,24 +121,40 @@ impl InspectorWindow {
                 ui.checkbox(&mut inset, "plane inset")
                     .on_hover_text("The plane of incidence as the lecture draws it, in the view's corner");
                 *hide_inset = !inset;
+                let mut shown = !*hide_board;
+                ui.checkbox(&mut shown, "equation")
+                    .on_hover_text("The lecture's sum, r and h at the point with the numbers, in large type");
+                *hide_board = !shown;
             });
-            if !*hide_inset {
-                let side = INSET_SIDE.min(ui.available_width());
-                let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width(), side), egui::Sense::hover());
-                let square = egui::Rect::from_center_size(rect.center(), egui::vec2(side, side));
-                diagram::paint_inset(ui.painter(), &palette, square, breakdown);
-            }
-            ui.label("The lighting model at the clicked point (click the view to move it)");
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                for (kind, name, vector) in inspector::vectors(breakdown) {
-                    let row = format!("{name} = {}", inspector::vector_text(vector));
-                    ui.label(egui::RichText::new(row).monospace().color(palette.vector(kind)));
-                }
-                for line in table {
-                    ui.monospace(line.as_str());
-                }
-                ui.collapsing("full precision (as eval prints it)", |ui| ui.monospace(text.as_str()));
-            });
+            // Everything below the switches scrolls: the window never runs past the view.
+            egui::ScrollArea::vertical()
+                .max_height(0.85 * view.height())
+                .show(ui, |ui| {
+                    if !*hide_inset {
+                        let side = INSET_SIDE.min(ui.available_width());
+                        let (rect, _) =
+                            ui.allocate_exact_size(egui::vec2(ui.available_width(), side), egui::Sense::hover());
+                        let square = egui::Rect::from_center_size(rect.center(), egui::vec2(side, side));
+                        diagram::paint_inset(ui.painter(), &palette, square, breakdown);
+                    }
+                    if !*hide_board {
+                        for line in board {
+                            ui.label(egui::RichText::new(line).size(BOARD_TEXT).color(palette.ink));
+                        }
+                        ui.separator();
+                    }
+                    ui.label("The lighting model at the clicked point (click the view to move it)");
+                    for (kind, name, vector) in inspector::vectors(breakdown) {
+                        let row = format!("{name} = {}", inspector::vector_text(vector));
+                        ui.label(egui::RichText::new(row).monospace().color(palette.vector(kind)));
+                    }
+                    ui.collapsing("every term, per light and channel", |ui| {
+                        for line in table {
+                            ui.monospace(line.as_str());
+                        }
+                    });
+                    ui.collapsing("full precision (as eval prints it)", |ui| ui.monospace(text.as_str()));
+                });
         });
         open
     }
@@ -214,13 +238,39 @@ fn evaluate(scene: &Arc<Scene>, probe: Probe) -> Inspection {
             scene.convention
         ),
     );
+    let board = board(scene, &lights, &material, probe.object, &breakdown);
     Inspection {
         probe,
         scene: Arc::clone(scene),
         breakdown,
         text,
         table,
+        board,
     }
+}
+
+/// The equation's lines: the sum, then for the first light r and h, then for a plane the
+/// three corners and their cross product, each with the numbers.
+fn board(
+    scene: &Scene,
+    lights: &[crate::shading::Light],
+    material: &crate::shading::Material,
+    object: usize,
+    breakdown: &Breakdown,
+) -> Vec<String> {
+    let ambient = scene.lit_global_ambient();
+    let mut lines = inspector::equation(lights, material, ambient, scene.model, scene.convention, breakdown);
+    if let Some(t) = breakdown.lights.first() {
+        lines.push(inspector::reflection_line(t));
+        lines.push(inspector::halfway_line(t));
+    }
+    let spec = &scene.objects[object];
+    if spec.shape == scene::Shape::Plane {
+        let world = spec.transform().world_from_object();
+        let corners = crate::geometry::PLANE_CORNERS.map(|p| world.transform_point3(p));
+        lines.extend(inspector::plane_normal_lines(corners));
+    }
+    lines
 }
 
 #[cfg(test)]

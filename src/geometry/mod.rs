@@ -13,7 +13,7 @@ mod teapot_data;
 mod transform;
 
 pub use bezier::{BicubicPatch, DEGENERATE_RATIO, SurfaceDerivatives, parametric_normal, partials_degenerate};
-pub use plane::{plane, plane_normal};
+pub use plane::{PLANE_CORNERS, plane, plane_normal};
 pub use ray::{
     FRAGMENT_NEWTON_SETTLED, FRAGMENT_NEWTON_STEPS, FRAGMENT_NEWTON_TOLERANCE, JOIN_NEWTON_STEPS, PatchIterate,
     SurfacePoint, body_point_in_front, exact_patch_point, exact_sphere_point, patch_point, ray_patch, ray_triangle,

@@ -4,15 +4,19 @@ use glam::Vec3;
 
 use super::{Mesh, face_normal};
 
+/// The three corners p0, p1, p2 of the square that the plane's normal is taken from, seen
+/// clockwise from the front.
+pub const PLANE_CORNERS: [Vec3; 3] = [
+    Vec3::new(-1.0, 0.0, -1.0),
+    Vec3::new(1.0, 0.0, -1.0),
+    Vec3::new(-1.0, 0.0, 1.0),
+];
+
 /// The plane's unit normal from three of its corners by the lecture's cross product,
 /// n = (p2 − p0) × (p1 − p0) for p0, p1, p2 seen clockwise from the front.
 #[must_use]
 pub fn plane_normal() -> Vec3 {
-    let (p0, p1, p2) = (
-        Vec3::new(-1.0, 0.0, -1.0),
-        Vec3::new(1.0, 0.0, -1.0),
-        Vec3::new(-1.0, 0.0, 1.0),
-    );
+    let [p0, p1, p2] = PLANE_CORNERS;
     face_normal(p0, p2, p1).expect("three corners of the square are not collinear")
 }
 
