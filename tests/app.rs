@@ -1306,3 +1306,25 @@ fn built_in_scenes_open_untitled_reset_the_view_aids_and_ask_over_unsaved_edits(
     harness.run();
     assert_eq!(harness.state().scene.objects.len(), 24, "the plate");
 }
+
+#[test]
+fn a_scene_over_the_frame_budget_is_not_drawn_and_says_why() {
+    let Some(mut harness) = harness() else { return };
+    settle(&mut harness);
+    let teapot = shading_explorer::scene::ObjectSpec {
+        shape: shading_explorer::scene::Shape::Teapot,
+        tessellation: shading_explorer::scene::Tessellation::Level(128),
+        ..shading_explorer::scene::ObjectSpec::default()
+    };
+    // 64 teapots at level 128: 28 M triangles, 3.2 s and 1.2 GB a frame before the check.
+    harness.state_mut().scene.objects = vec![teapot; 64];
+    harness.run();
+    harness.get_by_label_contains("not drawn: the scene asks for");
+    harness.get_by_label_contains("over the budget of 8000000");
+    let viewport = harness.state().viewport.as_ref().expect("viewport");
+    assert!(!viewport.busy(), "nothing was asked of the drawing threads");
+    // Back within the budget, it draws again.
+    harness.state_mut().scene.objects.truncate(1);
+    settle(&mut harness);
+    assert!(harness.query_by_label_contains("not drawn:").is_none());
+}

@@ -106,6 +106,9 @@ pub struct Viewport {
     log: Option<(std::fs::File, Instant)>,
     /// Why the last picture could not be read back, if it could not.
     error: Option<String>,
+    /// Why the scene is not drawn at all: it asks for more triangles than a frame's budget
+    /// (the CLI's `check_frame_budget`), checked when the scene or the size changes.
+    over_budget: Option<String>,
     /// Where the view was last laid out, in points.
     rect: Option<egui::Rect>,
     /// The renderer's view of the scene on show at that size, made once per frame.
@@ -175,6 +178,7 @@ impl Viewport {
             inspected: None,
             log: log.map(|file| (file, Instant::now())),
             error: None,
+            over_budget: None,
             rect: None,
             view: None,
             dragged_light: None,
@@ -416,6 +420,9 @@ impl Viewport {
     /// still: "full frame, MSAA · 93.0 ms · ...". The rate is shown only while pictures keep
     /// coming (every picture repaints the label), so it is never stale.
     fn label(&self) -> String {
+        if let Some(e) = &self.over_budget {
+            return format!("not drawn: {e}");
+        }
         if let Some(e) = &self.error {
             return format!("the last frame could not be read back: {e}");
         }
@@ -460,12 +467,17 @@ impl Viewport {
             .last_seen
             .as_ref()
             .is_some_and(|(s, sz)| Arc::ptr_eq(s, scene) && *sz == size);
+        let fitted = fit_side(size, self.draft.max_side().min(self.full.max_side()));
         if !same {
             self.changed_at = now;
             self.last_seen = Some((Arc::clone(scene), size));
+            self.over_budget = crate::render::check_frame_budget(scene, fitted[0], fitted[1]).err();
         }
         for drawn in [self.draft.take(), self.full.take()].into_iter().flatten() {
             self.receive(drawn, now);
+        }
+        if self.over_budget.is_some() {
+            return;
         }
         while self.updates.front().is_some_and(|t| now - *t > Duration::from_secs(1)) {
             self.updates.pop_front();
@@ -474,7 +486,6 @@ impl Viewport {
             .shown
             .as_ref()
             .is_some_and(|s| Arc::ptr_eq(&s.scene, scene) && s.size == size);
-        let fitted = fit_side(size, self.draft.max_side().min(self.full.max_side()));
         let scale = self.draft_cost.map_or(1.0, |cost| draft_scale(cost, fitted));
         let asked_draft = self
             .asked_draft
