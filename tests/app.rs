@@ -670,6 +670,10 @@ fn the_difference_view_shows_where_phong_and_blinn_differ() {
     let (black, coloured, inside) = difference_pixels(&mut harness, "app-difference.png");
     // The background and the diffuse-only parts agree (black); the highlights differ.
     assert!(black > coloured && coloured > 500, "{black} black, {coloured} coloured");
+    // The score over the objects (the legend writes it): Phong against Blinn at β = 4α
+    // differ by some steps on average and by many at the highlights.
+    let score = harness.state().ab.score().expect("both pictures on show");
+    assert!(score.rms > 0.5 && score.max >= 8, "{score:?}");
     // The same B in the wipe: the pictures themselves come back in place of the heat map.
     harness.state_mut().ab.mode = AbMode::Wipe;
     settle_ab(&mut harness);

@@ -117,6 +117,43 @@ pub fn difference_steps(a: &[u8], b: &[u8]) -> Option<Vec<u8>> {
     })
 }
 
+/// How far apart two pictures are over their objects, in 8-bit steps of the largest channel
+/// difference per pixel: the RMS and the largest, over the pixels where either picture is
+/// not the background colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DifferenceScore {
+    /// √(mean of the squared steps).
+    pub rms: f64,
+    /// The largest step.
+    pub max: u8,
+    /// How many pixels were counted.
+    pub pixels: usize,
+}
+
+/// The [`DifferenceScore`] of two RGBA8 pictures of one size whose background is `background`
+/// (RGB); `None` when the sizes differ or neither shows an object.
+#[must_use]
+pub fn difference_score(a: &[u8], b: &[u8], background: [u8; 3]) -> Option<DifferenceScore> {
+    if a.len() != b.len() || a.len() % 4 != 0 {
+        return None;
+    }
+    let (mut sum, mut max, mut pixels) = (0.0f64, 0u8, 0usize);
+    for (p, q) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        if p[..3] == background && q[..3] == background {
+            continue;
+        }
+        let step = (0..3).map(|k| p[k].abs_diff(q[k])).max().unwrap_or(0);
+        sum += f64::from(step).powi(2);
+        max = max.max(step);
+        pixels += 1;
+    }
+    (pixels > 0).then(|| DifferenceScore {
+        rms: (sum / pixels as f64).sqrt(),
+        max,
+        pixels,
+    })
+}
+
 /// The heat map's bins: the smallest difference in 8-bit steps each starts at, and its colour
 /// (the A/B view's |A − B| and `bench --error-map` draw with these).
 pub const HEAT_BINS: [(u8, [u8; 3]); 7] = [
@@ -322,5 +359,22 @@ mod tests {
             "|20 − 12| = 8; alpha is ignored"
         );
         assert_eq!(difference_steps(&a, &b[..4]), None);
+    }
+
+    #[test]
+    fn the_score_counts_only_pixels_where_an_object_is() {
+        let bg = [5, 5, 5];
+        // Background in both (left out), an object in A only (3 steps), in both (4 steps).
+        let a = [5, 5, 5, 255, 8, 5, 5, 255, 100, 100, 100, 255];
+        let b = [5, 5, 5, 255, 5, 5, 5, 255, 100, 96, 100, 255];
+        let score = difference_score(&a, &b, bg).expect("two object pixels");
+        assert_eq!((score.pixels, score.max), (2, 4));
+        assert!(
+            (score.rms - (12.5f64).sqrt()).abs() < 1e-12,
+            "√((9 + 16)/2): {}",
+            score.rms
+        );
+        assert_eq!(difference_score(&a[..4], &b[..4], bg), None, "only background");
+        assert_eq!(difference_score(&a, &b[..4], bg), None, "sizes differ");
     }
 }

@@ -8,9 +8,17 @@ use std::sync::Arc;
 use super::drawer::{Drawer, Quality, Request};
 use super::overlay::{self, Palette};
 use super::viewport::Viewport;
-use crate::analysis::error::{HEAT_BINS, difference_steps, heat_label};
+use crate::analysis::error::{DifferenceScore, HEAT_BINS, difference_score, difference_steps, heat_label};
 use crate::scene::{Scene, ShadingFrequency};
 use crate::shading::Model;
+
+/// The heat map on show: the two pictures it was made from, its texture and its score.
+struct Heat {
+    a: Arc<egui::ColorImage>,
+    b: Arc<egui::ColorImage>,
+    texture: egui::TextureHandle,
+    score: Option<DifferenceScore>,
+}
 
 /// Size of the A/B view's labels, in points.
 const LABEL_TEXT: f32 = 15.0;
@@ -63,7 +71,7 @@ pub struct AbView {
     shown: Option<(Arc<Scene>, Arc<egui::ColorImage>)>,
     texture: Option<egui::TextureHandle>,
     /// The heat map and the two pictures it was made from.
-    heat: Option<(Arc<egui::ColorImage>, Arc<egui::ColorImage>, egui::TextureHandle)>,
+    heat: Option<Heat>,
 }
 
 impl Default for AbView {
@@ -256,6 +264,12 @@ impl AbView {
         }
     }
 
+    /// The score of the |A − B| view on show: RMS and max in 8-bit steps over the objects.
+    #[must_use]
+    pub fn score(&self) -> Option<DifferenceScore> {
+        self.heat.as_ref().and_then(|h| h.score)
+    }
+
     /// Asks for B at A's full-frame size and samples, once A's full frame of `a` is on show.
     fn request(&mut self, ctx: &egui::Context, viewport: &Viewport, b: &Arc<Scene>, size: [u32; 2]) {
         let samples = viewport.full_samples();
@@ -371,7 +385,7 @@ impl AbView {
         let fresh = self
             .heat
             .as_ref()
-            .is_some_and(|(ha, hb, _)| Arc::ptr_eq(ha, a_image) && Arc::ptr_eq(hb, b_image));
+            .is_some_and(|h| Arc::ptr_eq(&h.a, a_image) && Arc::ptr_eq(&h.b, b_image));
         if !fresh {
             let Some(steps) = difference_steps(a_image.as_raw(), b_image.as_raw()) else {
                 return;
@@ -379,18 +393,26 @@ impl AbView {
             let pixels = steps.into_iter().map(heat_color).collect();
             let image = egui::ColorImage::new(a_image.size, pixels);
             let texture = ctx.load_texture("A/B difference", image, egui::TextureOptions::NEAREST);
-            self.heat = Some((Arc::clone(a_image), Arc::clone(b_image), texture));
+            let [r, g, b, _] = crate::render::to_rgba8(a.background);
+            let score = difference_score(a_image.as_raw(), b_image.as_raw(), [r, g, b]);
+            self.heat = Some(Heat {
+                a: Arc::clone(a_image),
+                b: Arc::clone(b_image),
+                texture,
+                score,
+            });
         }
-        if let Some((_, _, texture)) = &self.heat {
+        if let Some(heat) = &self.heat {
             let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-            painter.image(texture.id(), rect, uv, egui::Color32::WHITE);
+            painter.image(heat.texture.id(), rect, uv, egui::Color32::WHITE);
+            heat_legend(painter, palette, rect, heat.score);
         }
-        heat_legend(painter, palette, rect);
     }
 }
 
-/// The heat map's legend in the view's lower left corner, on a plate: one swatch per bin.
-fn heat_legend(painter: &egui::Painter, palette: &Palette, rect: egui::Rect) {
+/// The heat map's legend in the view's lower left corner, on a plate: the score over the
+/// objects, and one swatch per bin.
+fn heat_legend(painter: &egui::Painter, palette: &Palette, rect: egui::Rect, score: Option<DifferenceScore>) {
     let font = egui::FontId::proportional(LABEL_TEXT - 1.0);
     let row = 1.4 * LABEL_TEXT;
     let origin = rect.left_bottom() + egui::vec2(14.0, -(2.0 * row + 10.0));
@@ -404,7 +426,14 @@ fn heat_legend(painter: &egui::Painter, palette: &Palette, rect: egui::Rect) {
         x = text_at.x + galley.size().x + 12.0;
         shapes.push((swatch, heat_color(from), text_at, galley));
     }
-    let title = painter.layout_no_wrap("difference in 8-bit steps (1/255)".to_owned(), font, palette.ink);
+    let title = match score {
+        Some(s) => format!(
+            "difference in 8-bit steps (1/255): RMS {:.2}, max {} over the objects ({} px)",
+            s.rms, s.max, s.pixels
+        ),
+        None => "difference in 8-bit steps (1/255): no object on show".to_owned(),
+    };
+    let title = painter.layout_no_wrap(title, font, palette.ink);
     let width = (x - origin.x).max(title.size().x);
     let plate = egui::Rect::from_min_size(origin, egui::vec2(width, 2.0 * row)).expand(6.0);
     painter.rect_filled(plate, 3.0, palette.plate);
