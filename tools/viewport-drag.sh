@@ -5,7 +5,8 @@
 # moves 17 ms apart: about 54 a second, like a mouse; a process per move took a tenth of
 # the machine), and counts the pictures the app logs (--frame-log) from 1 s after the press
 # to 0.5 s before the release. Prints the moves a second, the updates a second (new
-# pictures shown), the UI frames a second and the drafts' median milliseconds and sizes.
+# pictures shown), the UI frames a second, the drafts' median milliseconds and sizes, and
+# how long after the release the sharp (full) frame came.
 # Needs Xvfb and xdotool (Debian: xvfb xdotool).
 set -eu
 bin=${1:?usage: viewport-drag.sh BIN SCENE [LOG]}
@@ -24,13 +25,14 @@ launch=$(date +%s.%N)
 "$bin" --scene "$scene" --frame-log "$log" >/dev/null 2>&1 &
 app=$!
 sleep 14 # the window, the pipelines and the first full frame
-# The exposure slider's handle in the panel of a 1280x800 window (the panel's layout).
+# The exposure slider's handle in the panel of a 1280x800 window (the panel's layout: the
+# model, shading and terms rows above it).
 moves=()
 for i in $(seq 1 400); do
   k=$((i % 80)); [ $k -ge 40 ] && k=$((80 - k))
-  moves+=(mousemove $((100 + k)) 329 sleep 0.017)
+  moves+=(mousemove $((100 + k)) 182 sleep 0.017)
 done
-xdotool mousemove 120 329 mousedown 1
+xdotool mousemove 120 182 mousedown 1
 start=$(date +%s.%N)
 xdotool "${moves[@]}"
 xdotool mouseup 1
@@ -43,4 +45,6 @@ updates=$(echo "$window" | awk '$2 != "Ui"' | grep -c . || true)
 frames=$(echo "$window" | awk '$2 == "Ui"' | grep -c . || true)
 median=$(echo "$window" | awk '$2 != "Ui" { print $4 }' | sort -n | awk '{ v[NR] = $1 } END { print (NR ? v[int((NR + 1) / 2)] : "-") }')
 sizes=$(echo "$window" | awk '$2 != "Ui" { print $3 }' | sort -u | tr '\n' ' ')
-echo "moves/s $(echo "scale=1; 400 / ($end - $start)" | bc)  updates/s $(echo "scale=1; $updates / ($b - $a)" | bc)  ui frames/s $(echo "scale=1; $frames / ($b - $a)" | bc)  draft ms median $median  sizes $sizes"
+released=$(echo "$end - $launch" | bc)
+sharp=$(awk -v r="$released" '$1 >= r && $2 == "Full" { printf "%.0f", 1000 * ($1 - r); exit }' "$log")
+echo "moves/s $(echo "scale=1; 400 / ($end - $start)" | bc)  updates/s $(echo "scale=1; $updates / ($b - $a)" | bc)  ui frames/s $(echo "scale=1; $frames / ($b - $a)" | bc)  draft ms median $median  sizes $sizes  sharp ${sharp:--} ms after the release"
