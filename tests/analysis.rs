@@ -393,6 +393,42 @@ fn specular_lobes_follow_the_lecture_formulas() {
 }
 
 #[test]
+fn across_the_plane_beta_4_alpha_no_longer_matches_and_the_fit_sees_it() {
+    use shading_explorer::analysis::studies::{Lobes, best_beta_on_slices, lobes, lobes_across};
+    let rmse = |l: &Lobes| {
+        let sum: f64 = l.phong.iter().zip(&l.blinn).map(|(p, b)| (p.1 - b.1).powi(2)).sum();
+        (sum / l.phong.len() as f64).sqrt()
+    };
+    let (alpha, light) = (50.0f32, 60.0f32);
+    let across = lobes_across(alpha, 4.0 * alpha, light);
+    // Across the plane through r, Phong is cos(t)^α exactly, and both peak at t = 0 (v = r).
+    for &(t, phong) in &across.phong {
+        let expected = t.to_radians().cos().max(0.0).powf(f64::from(alpha));
+        assert!(
+            (phong - expected).abs() < 1e-5,
+            "Phong at {t}°: {phong} against {expected}"
+        );
+    }
+    let middle = across.blinn[90];
+    assert!(middle.0 == 0.0 && (middle.1 - 1.0).abs() < 1e-5, "{middle:?}");
+    // In the plane the halfway angle is half of r to v, so β = 4α nearly matches; across it,
+    // at a grazing light, it does not: the lobe window must plot what it fits.
+    let in_plane = rmse(&lobes(alpha, 4.0 * alpha, light));
+    assert!(
+        rmse(&across) > 5.0 * in_plane,
+        "across {} in the plane {in_plane}",
+        rmse(&across)
+    );
+    let best = best_beta_on_slices(alpha, light);
+    let both = |beta: f32| rmse(&lobes(alpha, beta, light)).powi(2) + rmse(&lobes_across(alpha, beta, light)).powi(2);
+    assert!(
+        both(best) < both(4.0 * alpha),
+        "the fit ({best}) beats 4α on what is plotted"
+    );
+    assert_eq!(best_beta_on_slices(0.0, light), 0.0, "flat lobes at α = 0");
+}
+
+#[test]
 fn vary_refuses_keys_that_name_no_value_and_speaks_of_fields() {
     let scene = shipped("sphere.toml");
     for key in ["objects[0]", "objects", "camera", "objects[0].material", "lights"] {

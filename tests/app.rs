@@ -362,7 +362,8 @@ fn the_specular_lobe_window_shows_both_models_and_the_best_beta() {
     open_more(&mut harness);
     click_in_panel(&mut harness, "Specular lobe…");
     // The default scene's gold: α = 51.2, β following it at the default ratio 4.
-    harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β for this light");
+    harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β on the two slices plotted");
+    harness.get_by_label_contains("across the plane it is not");
     settle(&mut harness);
     keep_screenshot(&harness.render().expect("the harness renders"), "app-lobe.png");
 }

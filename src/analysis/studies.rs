@@ -309,6 +309,59 @@ pub fn lobes(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
     out
 }
 
+/// Both lobes across the plane of l and n, through the mirror direction r: v turned `t` degrees
+/// out of the plane about the axis n × r, for t from −90° to 90°, one sample per degree. Out of
+/// the plane h no longer halves the angle between r and v, so β = 4α no longer matches.
+#[must_use]
+pub fn lobes_across(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
+    let n = Vec3::Y;
+    let l = in_plane(light_deg);
+    let r = reflect(l, n);
+    let mut out = Lobes {
+        phong: Vec::with_capacity(181),
+        blinn: Vec::with_capacity(181),
+    };
+    for step in 0..=180u8 {
+        let t = f32::from(step) - 90.0;
+        let (s, c) = t.to_radians().sin_cos();
+        let v = c * r + s * Vec3::Z;
+        let n_dot_h = halfway(l, v).map_or(0.0, |h| n.dot(h));
+        out.phong
+            .push((f64::from(t), f64::from(specular_power(v.dot(r), alpha))));
+        out.blinn.push((f64::from(t), f64::from(specular_power(n_dot_h, beta))));
+    }
+    out
+}
+
+/// The β whose lobes best match Phong's α on the two slices the lobe window plots (in the plane
+/// of l and n, and across it through r) for a light `light_deg` from n: the least RMSE over
+/// both, by golden-section search on log β. With α = 0 both lobes are flat and β = 0 matches.
+#[must_use]
+pub fn best_beta_on_slices(alpha: f32, light_deg: f32) -> f32 {
+    if alpha <= 0.0 {
+        return 0.0;
+    }
+    let values = |lobes: Lobes, phong: bool| -> Vec<f32> {
+        let curve = if phong { lobes.phong } else { lobes.blinn };
+        curve.into_iter().map(|(_, y)| y as f32).collect()
+    };
+    let slices = |beta: f32| {
+        let mut both = values(lobes(alpha, beta, light_deg), false);
+        both.extend(values(lobes_across(alpha, beta, light_deg), false));
+        both
+    };
+    let mut phong = values(lobes(alpha, alpha, light_deg), true);
+    phong.extend(values(lobes_across(alpha, alpha, light_deg), true));
+    let cost = |log_beta: f32| rmse(&slices(log_beta.exp()), &phong);
+    let (mut lo, mut hi) = ((0.5 * alpha).ln(), (16.0 * alpha).ln());
+    let ratio = 0.618_034_f32;
+    for _ in 0..40 {
+        let (a, b) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+        if cost(a) < cost(b) { hi = b } else { lo = a }
+    }
+    (0.5 * (lo + hi)).exp()
+}
+
 /// The β whose Blinn image best matches Phong's α (the `chart --kind beta` study) for a light
 /// `light_deg` from the normal seen along its mirror direction: the study's light then lies
 /// 2 `light_deg` from the eye.

@@ -178,12 +178,13 @@ impl Default for LobeView {
 }
 
 impl LobeView {
-    /// The β that matches `alpha` best for the current light angle (cached).
+    /// The β whose lobes match `alpha`'s best on the two slices the window plots, for the current
+    /// light angle (cached).
     pub fn best_beta(&mut self, alpha: f32) -> f32 {
         match self.best {
             Some((a, angle, beta)) if a == alpha && angle == self.light_deg => beta,
             _ => {
-                let beta = crate::analysis::studies::best_beta_for_light(alpha, self.light_deg);
+                let beta = crate::analysis::studies::best_beta_on_slices(alpha, self.light_deg);
                 self.best = Some((alpha, self.light_deg, beta));
                 beta
             }

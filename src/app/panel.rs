@@ -778,21 +778,49 @@ fn normal_label(shape: Shape, method: NormalMethod) -> &'static str {
 /// plane of l and n, for the selected material and a light angle of the user's choosing, with
 /// the β that matches α best for that light (the `chart --kind beta` study) beside the current β.
 pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::shading::Material) {
+    use crate::analysis::studies::{lobes, lobes_across};
     ui.horizontal(|ui| {
         let label = ui.label("light from n");
         ui.add(egui::Slider::new(&mut lobe.light_deg, 0.0..=89.0).suffix("°"))
             .labelled_by(label.id)
-            .on_hover_text("the angle between l and n; the plot sweeps v through the plane of l and n");
+            .on_hover_text("the angle between l and n");
     });
     let (alpha, beta) = (material.shininess, material.halfway_exponent);
     let best = lobe.best_beta(alpha);
     ui.label(format!(
-        "α = {alpha:.4}, β = {beta:.4} (β/α = {:.2}); best β for this light: {best:.1} (β/α = {:.2})",
+        "α = {alpha:.4}, β = {beta:.4} (β/α = {:.2}); best β on the two slices plotted: {best:.1} (β/α = {:.2})",
         beta / alpha.max(1e-6),
         best / alpha.max(1e-6)
     ));
-    let curves = crate::analysis::studies::lobes(alpha, beta, lobe.light_deg);
-    let matched = crate::analysis::studies::lobes(alpha, best, lobe.light_deg);
+    ui.label(
+        "The best β is the one whose lobes are nearest Phong's over both slices below. In the plane of l and n the \
+         halfway angle is half the angle between r and v, so β ≈ 4α matches there; across the plane it is not, and \
+         at grazing lights β = 4α draws a lobe of another shape.",
+    );
+    let light = lobe.light_deg;
+    lobe_plot(
+        ui,
+        "in the plane of l and n: view angle from n",
+        (&lobes(alpha, beta, light), &lobes(alpha, best, light)),
+        Some(-light),
+    );
+    lobe_plot(
+        ui,
+        "across that plane, through r: view angle from r",
+        (&lobes_across(alpha, beta, light), &lobes_across(alpha, best, light)),
+        None,
+    );
+}
+
+/// One slice of the lobes: Phong, Blinn at the material's β and at the best β (`curves`, with
+/// `own` and `matched` Blinn), against the view angle named by `axis`, in degrees; `mirror`
+/// marks r where the slice has it off the centre.
+fn lobe_plot(
+    ui: &mut egui::Ui,
+    axis: &str,
+    (own, matched): (&crate::analysis::studies::Lobes, &crate::analysis::studies::Lobes),
+    mirror: Option<f32>,
+) {
     let line = |name: &str, points: &[(f64, f64)]| {
         egui_plot::Line::new(
             name.to_owned(),
@@ -802,20 +830,24 @@ pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::
                 .collect::<egui_plot::PlotPoints<'_>>(),
         )
     };
-    egui_plot::Plot::new("specular lobe")
-        .height(220.0)
+    egui_plot::Plot::new(axis)
+        .height(170.0)
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
         .include_y(0.0)
         .include_y(1.0)
-        .x_axis_label("view angle from n (°)")
-        .legend(egui_plot::Legend::default())
+        .x_axis_label(format!("{axis} (°)"))
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(|_| [15.0, 45.0, 90.0]))
+        .x_axis_formatter(|mark, _| format!("{}°", mark.value))
+        .legend(egui_plot::Legend::default().position(egui_plot::Corner::RightTop))
         .show(ui, |plot| {
-            plot.line(line("Phong (v·r)^α", &curves.phong));
-            plot.line(line("Blinn (n·h)^β", &curves.blinn));
+            plot.line(line("Phong (v·r)^α", &own.phong));
+            plot.line(line("Blinn (n·h)^β", &own.blinn));
             plot.line(line("Blinn at the best β", &matched.blinn));
-            plot.vline(egui_plot::VLine::new("mirror direction r", f64::from(-lobe.light_deg)));
+            if let Some(r) = mirror {
+                plot.vline(egui_plot::VLine::new("mirror direction r", f64::from(r)));
+            }
         });
 }
 
