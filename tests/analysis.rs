@@ -394,7 +394,7 @@ fn specular_lobes_follow_the_lecture_formulas() {
 
 #[test]
 fn across_the_plane_beta_4_alpha_no_longer_matches_and_the_fit_sees_it() {
-    use shading_explorer::analysis::studies::{Lobes, best_beta_on_slices, lobes, lobes_across};
+    use shading_explorer::analysis::studies::{Lobes, best_beta_on_slices, lobes, lobes_across, slices_rmse};
     let rmse = |l: &Lobes| {
         let sum: f64 = l.phong.iter().zip(&l.blinn).map(|(p, b)| (p.1 - b.1).powi(2)).sum();
         (sum / l.phong.len() as f64).sqrt()
@@ -420,9 +420,17 @@ fn across_the_plane_beta_4_alpha_no_longer_matches_and_the_fit_sees_it() {
         rmse(&across)
     );
     let best = best_beta_on_slices(alpha, light);
-    let both = |beta: f32| rmse(&lobes(alpha, beta, light)).powi(2) + rmse(&lobes_across(alpha, beta, light)).powi(2);
+    // Both slices have 181 samples: the score over both is the RMS of the two slices' RMS.
+    let both = |beta: f32| {
+        let (a, b) = (
+            rmse(&lobes(alpha, beta, light)),
+            rmse(&lobes_across(alpha, beta, light)),
+        );
+        (0.5 * (a * a + b * b)).sqrt()
+    };
+    assert!((slices_rmse(alpha, 4.0 * alpha, light) - both(4.0 * alpha)).abs() < 1e-12);
     assert!(
-        both(best) < both(4.0 * alpha),
+        slices_rmse(alpha, best, light) < slices_rmse(alpha, 4.0 * alpha, light),
         "the fit ({best}) beats 4α on what is plotted"
     );
     assert_eq!(best_beta_on_slices(0.0, light), 0.0, "flat lobes at α = 0");

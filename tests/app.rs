@@ -364,6 +364,12 @@ fn the_specular_lobe_window_shows_both_models_and_the_best_beta() {
     // The default scene's gold: α = 51.2, β following it at the default ratio 4.
     harness.get_by_label_contains("α = 51.2000, β = 204.8000 (β/α = 4.00); best β on the two slices plotted");
     harness.get_by_label_contains("across the plane it is not");
+    harness.get_by_label_contains("RMS difference from Phong over both slices: ");
+    harness.get_by_label("Set β to the best").click();
+    harness.run();
+    let best = shading_explorer::analysis::studies::best_beta_on_slices(51.2, 30.0);
+    let set = harness.state().scene.objects[0].material.halfway_exponent;
+    assert_eq!(set, Some(best), "the selected material's β, unlinked from α");
     settle(&mut harness);
     keep_screenshot(&harness.render().expect("the harness renders"), "app-lobe.png");
 }

@@ -333,26 +333,31 @@ pub fn lobes_across(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
     out
 }
 
-/// The β whose lobes best match Phong's α on the two slices the lobe window plots (in the plane
-/// of l and n, and across it through r) for a light `light_deg` from n: the least RMSE over
-/// both, by golden-section search on log β. With α = 0 both lobes are flat and β = 0 matches.
+/// How far Blinn's lobe at `beta` lies from Phong's at `alpha` on the two slices the lobe
+/// window plots (in the plane of l and n, and across it through r) for a light `light_deg` from
+/// n: the RMS of their difference over every sample of both.
+#[must_use]
+pub fn slices_rmse(alpha: f32, beta: f32, light_deg: f32) -> f64 {
+    let (inside, across) = (lobes(alpha, beta, light_deg), lobes_across(alpha, beta, light_deg));
+    let pairs = inside
+        .phong
+        .iter()
+        .zip(&inside.blinn)
+        .chain(across.phong.iter().zip(&across.blinn));
+    let (sum, count) = pairs.fold((0.0, 0usize), |(sum, count), (p, b)| {
+        (sum + (p.1 - b.1).powi(2), count + 1)
+    });
+    (sum / count.max(1) as f64).sqrt()
+}
+
+/// The β of least [`slices_rmse`] for Phong's `alpha` and a light `light_deg` from n, by
+/// golden-section search on log β. With α = 0 both lobes are flat and β = 0 matches.
 #[must_use]
 pub fn best_beta_on_slices(alpha: f32, light_deg: f32) -> f32 {
     if alpha <= 0.0 {
         return 0.0;
     }
-    let values = |lobes: Lobes, phong: bool| -> Vec<f32> {
-        let curve = if phong { lobes.phong } else { lobes.blinn };
-        curve.into_iter().map(|(_, y)| y as f32).collect()
-    };
-    let slices = |beta: f32| {
-        let mut both = values(lobes(alpha, beta, light_deg), false);
-        both.extend(values(lobes_across(alpha, beta, light_deg), false));
-        both
-    };
-    let mut phong = values(lobes(alpha, alpha, light_deg), true);
-    phong.extend(values(lobes_across(alpha, alpha, light_deg), true));
-    let cost = |log_beta: f32| rmse(&slices(log_beta.exp()), &phong);
+    let cost = |log_beta: f32| slices_rmse(alpha, log_beta.exp(), light_deg);
     let (mut lo, mut hi) = ((0.5 * alpha).ln(), (16.0 * alpha).ln());
     let ratio = 0.618_034_f32;
     for _ in 0..40 {

@@ -164,6 +164,8 @@ pub struct LobeView {
     pub open: bool,
     /// The light's angle from n, in degrees.
     pub light_deg: f32,
+    /// A β the window asked to set on the selected material ("Set β to the best").
+    pub chosen: Option<f32>,
     best: Option<(f32, f32, f32)>,
 }
 
@@ -172,6 +174,7 @@ impl Default for LobeView {
         Self {
             open: false,
             light_deg: 30.0,
+            chosen: None,
             best: None,
         }
     }
@@ -561,6 +564,11 @@ impl ExplorerApp {
             .default_width(460.0)
             .show(ctx, |ui| panel::lobe_ui(&mut self.lobe, ui, &material));
         self.lobe.open = open;
+        if let Some(beta) = self.lobe.chosen.take()
+            && let Some(object) = self.scene.objects.get_mut(self.selected_object)
+        {
+            object.material.halfway_exponent = Some(beta.min(4.0 * scene::MAX_EXPONENT));
+        }
     }
 }
 

@@ -778,7 +778,7 @@ fn normal_label(shape: Shape, method: NormalMethod) -> &'static str {
 /// plane of l and n, for the selected material and a light angle of the user's choosing, with
 /// the β that matches α best for that light (the `chart --kind beta` study) beside the current β.
 pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::shading::Material) {
-    use crate::analysis::studies::{lobes, lobes_across};
+    use crate::analysis::studies::{lobes, lobes_across, slices_rmse};
     ui.horizontal(|ui| {
         let label = ui.label("light from n");
         ui.add(egui::Slider::new(&mut lobe.light_deg, 0.0..=89.0).suffix("°"))
@@ -787,17 +787,29 @@ pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::
     });
     let (alpha, beta) = (material.shininess, material.halfway_exponent);
     let best = lobe.best_beta(alpha);
+    let light = lobe.light_deg;
     ui.label(format!(
         "α = {alpha:.4}, β = {beta:.4} (β/α = {:.2}); best β on the two slices plotted: {best:.1} (β/α = {:.2})",
         beta / alpha.max(1e-6),
         best / alpha.max(1e-6)
     ));
+    ui.label(format!(
+        "RMS difference from Phong over both slices: {:.4} at β = {beta:.1}, {:.4} at the best β",
+        slices_rmse(alpha, beta, light),
+        slices_rmse(alpha, best, light)
+    ));
+    if ui
+        .button("Set β to the best")
+        .on_hover_text("The selected material's β becomes the best one (\"match α\" off)")
+        .clicked()
+    {
+        lobe.chosen = Some(best);
+    }
     ui.label(
         "The best β is the one whose lobes are nearest Phong's over both slices below. In the plane of l and n the \
          halfway angle is half the angle between r and v, so β ≈ 4α matches there; across the plane it is not, and \
          at grazing lights β = 4α draws a lobe of another shape.",
     );
-    let light = lobe.light_deg;
     lobe_plot(
         ui,
         "in the plane of l and n: view angle from n",
