@@ -1339,3 +1339,24 @@ fn a_scene_over_the_frame_budget_is_not_drawn_and_says_why() {
     settle(&mut harness);
     assert!(harness.query_by_label_contains("not drawn:").is_none());
 }
+
+#[test]
+fn the_labels_switch_writes_each_objects_material_under_it() {
+    let Some(mut harness) = harness() else { return };
+    settle(&mut harness);
+    let plain = harness.render().expect("the harness renders");
+    harness.get_by_label("labels").click();
+    harness.run();
+    assert!(harness.state().viewport.as_ref().expect("viewport").labels);
+    let labelled = harness.render().expect("the harness renders");
+    keep_screenshot(&labelled, "app-labels.png");
+    // "gold" and "plain" on their plates below the sphere and the teapot: changed pixels in
+    // the view's lower half only (the checkbox itself changes a few at the top).
+    let (w, h) = labelled.dimensions();
+    let changed = |rows: std::ops::Range<u32>| {
+        rows.flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| plain.get_pixel(x, y) != labelled.get_pixel(x, y))
+            .count()
+    };
+    assert!(changed(h / 2..h) > 200, "the names are drawn: {}", changed(h / 2..h));
+}

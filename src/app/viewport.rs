@@ -96,6 +96,8 @@ pub struct Viewport {
     pub msaa: bool,
     /// The user's switch for the caption under the view (presentation mode shows it anyway).
     pub caption_switch: bool,
+    /// Whether each object's material name is written under it (as `render --labels` does).
+    pub labels: bool,
     /// The caption under the view this frame, if shown (the app sets it before [`Viewport::ui`]).
     pub caption: Option<String>,
     /// Milliseconds the last picture took (drawn and read back) on its thread.
@@ -172,6 +174,7 @@ impl Viewport {
             updates: VecDeque::new(),
             msaa: true,
             caption_switch: false,
+            labels: false,
             caption: None,
             frame_ms: 0.0,
             triangles: 0,
@@ -283,6 +286,8 @@ impl Viewport {
                 .on_hover_text("4x multisampling for the still frame (never while dragging)");
             ui.checkbox(&mut self.caption_switch, "caption")
                 .on_hover_text("What is on show, in large type under the view (always on in presentation mode)");
+            ui.checkbox(&mut self.labels, "labels")
+                .on_hover_text("Each object's material under it, as the Red Book plate names its teapots");
             ui.add(egui::Label::new(self.label()).truncate());
         });
         let band = if self.caption.is_some() { CAPTION_BAND } else { 0.0 };
@@ -350,6 +355,37 @@ impl Viewport {
             ));
         }
         self.light_markers(ui, drawn, rect);
+        if self.labels {
+            self.material_labels(ui, drawn, rect);
+        }
+    }
+
+    /// Each object's material (its preset, or "object k") written under it, as `render
+    /// --labels` writes the Red Book plate's.
+    fn material_labels(&self, ui: &egui::Ui, scene: &Scene, rect: egui::Rect) {
+        let painter = ui.painter().with_clip_rect(rect);
+        let palette = super::overlay::Palette::current(ui.ctx());
+        let down = -scene.camera.up.normalize_or_zero();
+        for (k, object) in scene.objects.iter().enumerate() {
+            let reach = 0.55 * object.scale.y;
+            let Some(at) = self.screen_position(object.translate + reach * down) else {
+                continue;
+            };
+            let name = object
+                .material
+                .preset
+                .as_ref()
+                .map_or_else(|| format!("object {k}"), |p| p.replace('_', " "));
+            super::overlay::label(
+                &painter,
+                &palette,
+                at,
+                egui::Align2::CENTER_TOP,
+                name,
+                13.0,
+                palette.ink,
+            );
+        }
     }
 
     /// A marker at every point light in view, filled with its diffuse colour and labelled with
