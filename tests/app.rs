@@ -75,12 +75,16 @@ fn uploaded_model(app: &ExplorerApp) -> u32 {
 fn switching_the_model_reaches_the_renderer() {
     let Some(mut harness) = harness() else { return };
     settle(&mut harness);
+    assert_eq!(
+        harness.state().scene.model,
+        Model::Phong,
+        "the lecture begins with Phong"
+    );
+    assert_eq!(uploaded_model(harness.state()), 0);
+    harness.get_by_label("Blinn (n·h)^β").click();
+    settle(&mut harness);
     assert_eq!(harness.state().scene.model, Model::Blinn);
     assert_eq!(uploaded_model(harness.state()), 1);
-    harness.get_by_label("Phong (v·r)^α").click();
-    settle(&mut harness);
-    assert_eq!(harness.state().scene.model, Model::Phong);
-    assert_eq!(uploaded_model(harness.state()), 0);
 }
 
 #[test]
@@ -266,7 +270,7 @@ fn clicking_the_view_inspects_the_surface_point() {
     harness.run();
     harness.get_by_label("every term, per light and channel").click();
     harness.run();
-    harness.get_by_label_contains("object 0 (gold), Blinn model, Lecture convention");
+    harness.get_by_label_contains("object 0 (gold), Phong model, Lecture convention");
     assert!(
         harness.get_all_by_label_contains("  R: ").count() >= 2,
         "the equation and the table"
@@ -730,15 +734,15 @@ fn snapshot_as_b_then_swap_exchanges_a_and_b() {
     harness.get_by_label("Snapshot as B").click();
     harness.run();
     assert_eq!(harness.state().ab.mode, AbMode::Wipe, "a new B shows at once");
-    harness.get_by_label("Phong (v·r)^α").click();
+    harness.get_by_label("Blinn (n·h)^β").click();
     harness.run();
-    assert_eq!(harness.state().scene.model, Model::Phong);
+    assert_eq!(harness.state().scene.model, Model::Blinn);
     harness.get_by_label("swap").click();
     harness.run();
     let app = harness.state();
-    assert_eq!(app.scene.model, Model::Blinn, "A is the snapshot again");
+    assert_eq!(app.scene.model, Model::Phong, "A is the snapshot again");
     assert!(
-        matches!(&app.ab.source, BSource::Snapshot(b) if b.model == Model::Phong),
+        matches!(&app.ab.source, BSource::Snapshot(b) if b.model == Model::Blinn),
         "B is the edited A"
     );
     harness.get_by_label("B: Phong/Blinn").click();
@@ -865,11 +869,11 @@ fn an_unreadable_session_scene_is_kept_and_not_overwritten_until_an_edit() {
         "model = \"gouraud\"\n",
         "held"
     );
-    harness.get_by_label("Phong (v·r)^α").click();
+    harness.get_by_label("Blinn (n·h)^β").click();
     harness.run();
     harness.state_mut().save_session();
     let saved = shading_explorer::scene::load(&file).expect("the edited scene was written");
-    assert_eq!(saved.model, Model::Phong);
+    assert_eq!(saved.model, Model::Blinn);
     let aside = std::fs::read_to_string(dir.join("session-scene.unreadable.toml")).expect("kept beside");
     assert_eq!(aside, "model = \"gouraud\"\n");
     std::fs::remove_dir_all(dir).ok();
@@ -926,7 +930,7 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_present_and_open_help()
     harness.run();
     harness.key_press(Key::M);
     harness.step();
-    assert_eq!(harness.state().scene.model, Model::Phong, "M");
+    assert_eq!(harness.state().scene.model, Model::Blinn, "M");
     harness.key_press(Key::V);
     harness.step();
     assert_eq!(harness.state().scene.shading, ShadingFrequency::Vertex, "V");
@@ -957,7 +961,7 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_present_and_open_help()
         harness.query_by_label("Scene file").is_none(),
         "no panel while presenting"
     );
-    harness.get_by_label_contains("Blinn (modified Phong) · β = ");
+    harness.get_by_label_contains("Phong · α = 51.2 · per fragment");
     harness.key_press(Key::P);
     harness.step();
     harness.get_by_label("Scene file");
@@ -973,14 +977,14 @@ fn shortcuts_switch_the_model_and_shading_hide_the_panel_present_and_open_help()
     harness.get_by_label("Scene file");
     assert!(
         harness
-            .query_by_label_contains("Blinn (modified Phong) · β = ")
+            .query_by_label_contains("Phong · α = 51.2 · per fragment")
             .is_none(),
         "the caption is a switch outside presentation mode"
     );
     harness.get_by_label("caption").click();
     harness.step();
     harness.step();
-    harness.get_by_label_contains("Blinn (modified Phong) · β = ");
+    harness.get_by_label_contains("Phong · α = 51.2 · per fragment");
 }
 
 /// A file dropped on the window, as egui-winit hands it over.

@@ -31,6 +31,7 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 /// The lecture example: n = z, a directional light at 45°, the eye on the normal;
 /// k_a = 0.1, k_d = 0.5, k_s = 0.8, α = 2, β = 8, I_a = 0.2, I_d = I_s = 1.
 const LECTURE_SCENE: &str = r#"
+model = "blinn"
 [camera]
 eye = [0.0, 0.0, 5.0]
 [[lights]]

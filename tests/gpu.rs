@@ -926,7 +926,7 @@ fn renderer_uploads_what_the_scene_says() {
     gpu.draw(&scene, 64, 48);
     let (frame, lights, objects) = gpu.renderer().uploaded();
     let flags = GpuFlags {
-        model: 1,
+        model: 0,
         convention: 0,
         light_count: 1,
         viewer: 1,
@@ -934,7 +934,7 @@ fn renderer_uploads_what_the_scene_says() {
     assert_eq!(
         frame.expect("uploaded").flags,
         flags,
-        "Blinn, lecture, one light, local viewer"
+        "Phong, lecture, one light, local viewer"
     );
     assert_eq!(lights.len(), 1);
     assert_eq!(objects.len(), 2);
@@ -1073,7 +1073,8 @@ fn deferred_and_forward_exact_teapots_match_the_cpu() {
         "the plate, deferred",
     );
     let teapot = load("scenes/teapot.toml");
-    let (w, h) = (256, 256);
+    // Just over 4:3: the camera's own framing (a square picture would widen it).
+    let (w, h) = (342, 256);
     // The surface buffer is not cleared between frames: what the last frame left where nothing
     // is drawn now, its own key included, must not show.
     let mut moved = teapot.clone();

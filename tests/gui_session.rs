@@ -147,8 +147,8 @@ fn an_edit_survives_sigterm_and_sigint() {
         let saved = shading_explorer::scene::load(&file).unwrap_or_else(|e| panic!("SIG{signal}: {e}"));
         assert_eq!(
             saved.model,
-            shading_explorer::shading::Model::Phong,
-            "SIG{signal}: the M key's switch from Blinn was kept"
+            shading_explorer::shading::Model::Blinn,
+            "SIG{signal}: the M key's switch from Phong was kept"
         );
         std::fs::remove_dir_all(&desktop.home).ok();
     }

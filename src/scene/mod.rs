@@ -525,10 +525,11 @@ fn is_one(x: &f32) -> bool {
 }
 
 impl Default for Scene {
-    /// The built-in scene: a gold sphere and a teapot, one white point light.
+    /// The built-in scene: a gold sphere and a teapot, one white point light, under Phong's
+    /// model, where the lecture begins.
     fn default() -> Self {
         Self {
-            model: Model::Blinn,
+            model: Model::Phong,
             shading: ShadingFrequency::Fragment,
             convention: Convention::Lecture,
             viewer: ViewerMode::Local,
