@@ -265,6 +265,11 @@ fn clicking_the_view_inspects_the_surface_point() {
         "the point lies on the exact unit sphere, not on a chord: {on_sphere}"
     );
     harness.get_by_label_contains("The lighting model at the clicked point");
+    // The equation in large type: the sum with the numbers, r and h computed before the eyes.
+    harness.get_by_label_contains("I = e + k_a A + Σ [k_a I_a + f(d) (k_d I_d max(l·n, 0)");
+    harness.get_by_label_contains("r = 2(l·n)n − l = 2·");
+    harness.get_by_label_contains("h = (l + v)/|l + v| = (");
+    keep_screenshot(&harness.render().expect("the harness renders"), "app-inspector.png");
     // The table: the equation per channel with its numbers, and the 8-bit result.
     harness.get_by_label("every term, per light and channel").scroll_to_me();
     harness.run();
@@ -281,11 +286,6 @@ fn clicking_the_view_inspects_the_surface_point() {
         // r's and h's rows; r = 2(l·n)n − l and h = (l + v)/|l + v| begin alike.
         assert!(harness.get_all_by_label_contains(name).next().is_some(), "{name}");
     }
-    // The equation in large type: the sum with the numbers, r and h computed before the eyes.
-    harness.get_by_label_contains("I = e + k_a A + Σ [k_a I_a + f(d) (k_d I_d max(l·n, 0)");
-    harness.get_by_label_contains("r = 2(l·n)n − l = 2·");
-    harness.get_by_label_contains("h = (l + v)/|l + v| = (");
-    keep_screenshot(&harness.render().expect("the harness renders"), "app-inspector.png");
     // The overlay's arrows start where the point projects: back at the click.
     let app = harness.state();
     let viewport = app.viewport.as_ref().expect("viewport");
