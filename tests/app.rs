@@ -1026,7 +1026,7 @@ fn a_dropped_scene_loads_names_the_title_and_asks_before_discarding_edits() {
     harness
         .input_mut()
         .dropped_files
-        .push(std::sync::Arc::new(Dropped(sphere)));
+        .push(std::sync::Arc::new(Dropped(sphere.clone())));
     harness.run();
     assert_eq!(
         harness.state().scene.objects[0].shape,
@@ -1036,7 +1036,15 @@ fn a_dropped_scene_loads_names_the_title_and_asks_before_discarding_edits() {
     harness.get_by_label("Cancel").click();
     harness.run();
     assert_eq!(harness.state().scene.model, Model::Blinn, "the edit is kept");
-    harness.state_mut().load_file();
+    assert!(
+        harness.state().file_path.ends_with("plane.toml"),
+        "a cancelled open leaves the file box naming the open file, for Ctrl+S: {}",
+        harness.state().file_path
+    );
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(sphere.clone())));
     harness.run();
     harness.get_by_label("Discard and open").click();
     harness.run();
@@ -1363,4 +1371,16 @@ fn the_labels_switch_writes_each_objects_material_under_it() {
             .count()
     };
     assert!(changed(h / 2..h) > 200, "the names are drawn: {}", changed(h / 2..h));
+}
+
+#[test]
+fn a_selection_past_the_lists_end_is_brought_back_not_indexed() {
+    let Some(mut harness) = harness() else { return };
+    harness.run();
+    // As after an undo that removes the object or light just added and selected.
+    harness.state_mut().selected_object = 5;
+    harness.state_mut().selected_light = 3;
+    harness.run();
+    assert_eq!(harness.state().selected_object, harness.state().scene.objects.len() - 1);
+    assert_eq!(harness.state().selected_light, 0);
 }

@@ -130,16 +130,16 @@ pub struct DifferenceScore {
     pub pixels: usize,
 }
 
-/// The [`DifferenceScore`] of two RGBA8 pictures of one size whose background is `background`
-/// (RGB); `None` when the sizes differ or neither shows an object.
+/// The [`DifferenceScore`] of two RGBA8 pictures of one size whose backgrounds are
+/// `backgrounds` (RGB, A's then B's); `None` when the sizes differ or neither shows an object.
 #[must_use]
-pub fn difference_score(a: &[u8], b: &[u8], background: [u8; 3]) -> Option<DifferenceScore> {
+pub fn difference_score(a: &[u8], b: &[u8], backgrounds: [[u8; 3]; 2]) -> Option<DifferenceScore> {
     if a.len() != b.len() || a.len() % 4 != 0 {
         return None;
     }
     let (mut sum, mut max, mut pixels) = (0.0f64, 0u8, 0usize);
     for (p, q) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
-        if p[..3] == background && q[..3] == background {
+        if p[..3] == backgrounds[0] && q[..3] == backgrounds[1] {
             continue;
         }
         let step = (0..3).map(|k| p[k].abs_diff(q[k])).max().unwrap_or(0);
@@ -367,14 +367,18 @@ mod tests {
         // Background in both (left out), an object in A only (3 steps), in both (4 steps).
         let a = [5, 5, 5, 255, 8, 5, 5, 255, 100, 100, 100, 255];
         let b = [5, 5, 5, 255, 5, 5, 5, 255, 100, 96, 100, 255];
-        let score = difference_score(&a, &b, bg).expect("two object pixels");
+        let score = difference_score(&a, &b, [bg, bg]).expect("two object pixels");
         assert_eq!((score.pixels, score.max), (2, 4));
         assert!(
             (score.rms - (12.5f64).sqrt()).abs() < 1e-12,
             "√((9 + 16)/2): {}",
             score.rms
         );
-        assert_eq!(difference_score(&a[..4], &b[..4], bg), None, "only background");
-        assert_eq!(difference_score(&a, &b[..4], bg), None, "sizes differ");
+        assert_eq!(difference_score(&a[..4], &b[..4], [bg, bg]), None, "only background");
+        assert_eq!(difference_score(&a, &b[..4], [bg, bg]), None, "sizes differ");
+        // B with a background of its own: each picture's background is its own.
+        let b_dark = [0, 0, 0, 255, 0, 0, 0, 255, 100, 96, 100, 255];
+        let score = difference_score(&a, &b_dark, [bg, [0, 0, 0]]).expect("object pixels");
+        assert_eq!(score.pixels, 2, "the backgrounds' pixel is left out");
     }
 }

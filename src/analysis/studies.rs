@@ -309,8 +309,9 @@ pub fn lobes(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
     out
 }
 
-/// Both lobes across the plane of l and n, through the mirror direction r: v turned `t` degrees
-/// out of the plane about the axis n × r, for t from −90° to 90°, one sample per degree. Out of
+/// Both lobes across the plane of l and n, through the mirror direction r: v = cos t r + sin t z
+/// with z the plane's normal (v turned `t` degrees out of the plane, about the in-plane axis
+/// r × z), for t from −90° to 90°, one sample per degree. Out of
 /// the plane h no longer halves the angle between r and v, so β = 4α no longer matches.
 #[must_use]
 pub fn lobes_across(alpha: f32, beta: f32, light_deg: f32) -> Lobes {

@@ -223,13 +223,13 @@ impl AbView {
     /// Asks for B once A's full frame is on show, takes B's picture, and paints B over the
     /// viewport (right of the wipe, or the heat map), with the wipe's handle and the labels.
     pub fn ui(&mut self, ui: &mut egui::Ui, viewport: &Viewport, a: &Arc<Scene>) {
-        let (Some(rect), Some(view)) = (viewport.rect(), viewport.view()) else {
+        // B is drawn at the size A's full frame is: the view's, fitted to the device.
+        let (Some(rect), Some(size)) = (viewport.rect(), viewport.drawn_size()) else {
             return;
         };
-        if self.mode == AbMode::Off {
+        if self.mode == AbMode::Off || viewport.over_budget() {
             return;
         }
-        let size = [view.width, view.height];
         if !self.b_for.as_ref().is_some_and(|(for_a, _)| Arc::ptr_eq(for_a, a)) {
             self.b_for = Some((Arc::clone(a), Arc::new(b_scene(&self.source, a))));
         }
@@ -393,8 +393,12 @@ impl AbView {
             let pixels = steps.into_iter().map(heat_color).collect();
             let image = egui::ColorImage::new(a_image.size, pixels);
             let texture = ctx.load_texture("A/B difference", image, egui::TextureOptions::NEAREST);
-            let [r, g, b, _] = crate::render::to_rgba8(a.background);
-            let score = difference_score(a_image.as_raw(), b_image.as_raw(), [r, g, b]);
+            let background = |scene: &Scene| {
+                let [r, g, b, _] = crate::render::to_rgba8(scene.background);
+                [r, g, b]
+            };
+            let b_background = self.b_for.as_ref().map_or(background(a), |(_, b)| background(b));
+            let score = difference_score(a_image.as_raw(), b_image.as_raw(), [background(a), b_background]);
             self.heat = Some(Heat {
                 a: Arc::clone(a_image),
                 b: Arc::clone(b_image),

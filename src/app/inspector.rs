@@ -85,14 +85,19 @@ fn light_lines(
         lines.push(format!("  contract: {case}"));
     }
     for (c, name) in ["R", "G", "B"].iter().enumerate() {
-        lines.push(format!("  {name}: {}", channel_sum(c, light, terms, material, model)));
+        lines.push(format!(
+            "  {name}: {}",
+            channel_sum(c, light, terms, material, (model, convention))
+        ));
     }
     lines
 }
 
-/// Channel `c` of one light's terms with the numbers substituted and summed:
-/// "0.2·0.2 + 1·(0.8·1·0.877 + 0.8·1·0.9985^32) = 0.04 + 0.7016 + 0.7635 = 1.505".
-fn channel_sum(c: usize, light: &Light, terms: &LightTerms, material: &Material, model: Model) -> String {
+/// Channel `c` of one light's terms with the numbers substituted and summed, in the
+/// convention's form: "0.2·0.2 + 1·(0.8·1·0.877 + 0.8·1·0.9985^32) = 0.04 + 0.7016 + 0.7635 =
+/// 1.505" (the lecture's), or "1·(0.2·0.2 + 0.8·1·0.877 + …) = …" (OpenGL's, f(d) on k_a I_a).
+fn channel_sum(c: usize, light: &Light, terms: &LightTerms, material: &Material, lobe: (Model, Convention)) -> String {
+    let (model, convention) = lobe;
     let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
     let (cosine, exponent) = match model {
         Model::Phong => (terms.v_dot_r, material.shininess),
@@ -115,11 +120,13 @@ fn channel_sum(c: usize, light: &Light, terms: &LightTerms, material: &Material,
     } else {
         ("0".to_owned(), "0".to_owned())
     };
+    let (ambient, f) = (format!("{}·{}", short(ka), short(ia)), short(terms.attenuation));
+    let sum = match convention {
+        Convention::Lecture => format!("{ambient} + {f}·({diffuse_part} + {specular_part})"),
+        Convention::OpenGl => format!("{f}·({ambient} + {diffuse_part} + {specular_part})"),
+    };
     format!(
-        "{}·{} + {}·({diffuse_part} + {specular_part}) = {} + {} + {} = {}",
-        short(ka),
-        short(ia),
-        short(terms.attenuation),
+        "{sum} = {} + {} + {} = {}",
         short(terms.ambient[c]),
         short(terms.diffuse[c]),
         short(terms.specular[c]),
@@ -163,7 +170,9 @@ pub fn equation(
             dot(terms.n_dot_l),
             dot(cosine)
         ));
-        let sums: Vec<String> = (0..3).map(|c| channel_sum(c, light, terms, material, model)).collect();
+        let sums: Vec<String> = (0..3)
+            .map(|c| channel_sum(c, light, terms, material, (model, convention)))
+            .collect();
         if sums.iter().all(|s| *s == sums[0]) {
             lines.push(format!("  R = G = B: {}", sums[0]));
         } else {
@@ -403,6 +412,11 @@ mod tests {
         assert_eq!(
             lines[3],
             "I = (0, 0, 0) + Σ = (0.7736, 0.7736, 0.7736) -> 8-bit (197, 197, 197)"
+        );
+        let opengl = equation(&lights, &material, Vec3::ZERO, Model::Phong, Convention::OpenGl, &grey);
+        assert!(
+            opengl[2].starts_with("  R = G = B: 1·(0.1·0.2 + 0.5·1·0.7071 + 0.8·1·0.7071^2) = "),
+            "OpenGL puts f(d) on k_a I_a too: {opengl:#?}"
         );
         material.diffuse.x = 1.0;
         let red = evaluate(&lighting, &material, Vec3::ZERO, Vec3::Z);

@@ -39,12 +39,14 @@ pub struct InspectorWindow {
     inspection: Option<Inspection>,
     /// Whether only the figures show, without the window.
     pub diagram_only: bool,
-    /// Whether the plane-of-incidence inset shows.
+    /// Whether the plane-of-incidence inset is hidden.
     pub hide_inset: bool,
     /// Whether the equation in large type is hidden.
     pub hide_board: bool,
     /// The point the window was last placed for (a new point places it anew).
     placed_for: Option<Probe>,
+    /// The point whose object the panel was last told to select.
+    selected_for: Option<Probe>,
 }
 
 impl InspectorWindow {
@@ -77,11 +79,18 @@ impl InspectorWindow {
         let new_point = self.placed_for != Some(probe);
         if self.diagram_only {
             self.show_again_button(ctx, viewport);
-        } else if !self.window(ctx, viewport, new_point) {
-            viewport.inspected = None;
+        } else {
+            // Placed for the point once the window shows (a point clicked in "diagram only"
+            // places it when it comes back).
+            if !self.window(ctx, viewport, new_point) {
+                viewport.inspected = None;
+            }
+            self.placed_for = Some(probe);
         }
-        self.placed_for = Some(probe);
-        new_point.then_some(probe.object)
+        (self.selected_for != Some(probe)).then(|| {
+            self.selected_for = Some(probe);
+            probe.object
+        })
     }
 
     /// The window; placed on the far side of the view when the point is new (it keeps its

@@ -371,12 +371,10 @@ impl ExplorerApp {
     /// Loads or saves the file a dialog chose, once it has answered.
     fn dialog_answered(&mut self) {
         match self.dialogs.answer() {
-            Some((purpose, Some(path))) => {
+            Some((dialog::Purpose::Open, Some(path))) => self.replace(Replacement::File(path)),
+            Some((dialog::Purpose::Save, Some(path))) => {
                 self.file_path = path.display().to_string();
-                match purpose {
-                    dialog::Purpose::Open => self.load_file(),
-                    dialog::Purpose::Save => self.save_file(),
-                }
+                self.save_file();
             }
             Some((_, None)) => self.status = "no file chosen".to_owned(),
             None => {}
@@ -583,9 +581,13 @@ impl eframe::App for ExplorerApp {
         for action in editing::pressed(&ctx) {
             self.act(action, &ctx);
         }
+        // Undo, redo and the A/B swap replace the lists the selections index.
+        self.selected_object = self.selected_object.min(self.scene.objects.len().saturating_sub(1));
+        self.selected_light = self.selected_light.min(self.scene.lights.len().saturating_sub(1));
         if let Some(path) = editing::dropped_scene(&ctx) {
-            self.file_path = path.display().to_string();
-            self.load_file();
+            // The file box takes the path once it loads: a cancelled question must not leave
+            // it naming the file, which Ctrl+S would then write over.
+            self.replace(Replacement::File(path));
         }
         self.dialog_answered();
         self.save_session_soon(&ctx);

@@ -69,8 +69,8 @@ fn file_ui(app: &mut ExplorerApp, ui: &mut egui::Ui) {
                 });
         });
         if let Some(path) = chosen {
-            app.file_path = path;
-            app.load_file();
+            // The file box takes the path once it loads (a cancelled question leaves it be).
+            app.replace(Replacement::File(path.into()));
         }
     });
     ui.horizontal(|ui| {
@@ -751,13 +751,17 @@ const SLIDER_LABELS: f32 = 90.0;
 /// keeps typed entry (double-click) and fine drags: dragged, it moves at the slider's rate at
 /// the value, and with Shift held at a tenth of it (egui's own rule).
 fn exponent_slider(ui: &mut egui::Ui, value: &mut f32, max: f32, name: &str) -> egui::Response {
-    ui.spacing_mut().slider_width = (ui.available_width() - SLIDER_LABELS).max(100.0);
-    ui.add(
-        egui::Slider::new(value, 0.0..=max)
-            .logarithmic(true)
-            .smallest_positive(0.1)
-            .text(name),
-    )
+    // In a scope of its own: the width must not reach the sliders after it.
+    ui.scope(|ui| {
+        ui.spacing_mut().slider_width = (ui.available_width() - SLIDER_LABELS).max(100.0);
+        ui.add(
+            egui::Slider::new(value, 0.0..=max)
+                .logarithmic(true)
+                .smallest_positive(0.1)
+                .text(name),
+        )
+    })
+    .inner
 }
 
 /// How the panel names normal `method` on `shape`.
@@ -774,9 +778,10 @@ fn normal_label(shape: Shape, method: NormalMethod) -> &'static str {
     }
 }
 
-/// The specular lobe plot: Phong's (v·r)^α and Blinn's (n·h)^β against the view angle in the
-/// plane of l and n, for the selected material and a light angle of the user's choosing, with
-/// the β that matches α best for that light (the `chart --kind beta` study) beside the current β.
+/// The specular lobe plots: Phong's (v·r)^α and Blinn's (n·h)^β against the view angle in the
+/// plane of l and n and across it through r, for the selected material and a light angle of the
+/// user's choosing, with the β that matches α best on those two slices beside the current β,
+/// both scored, and a button that sets it.
 pub fn lobe_ui(lobe: &mut super::LobeView, ui: &mut egui::Ui, material: &crate::shading::Material) {
     use crate::analysis::studies::{lobes, lobes_across, slices_rmse};
     ui.horizontal(|ui| {

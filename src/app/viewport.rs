@@ -108,6 +108,9 @@ pub struct Viewport {
     log: Option<(std::fs::File, Instant)>,
     /// Why the last picture could not be read back, if it could not.
     error: Option<String>,
+    /// The last error eframe's device reported (a window over its largest texture fails the
+    /// window's surface), shown in the status line instead of wgpu's panic.
+    device_error: Arc<std::sync::Mutex<Option<String>>>,
     /// Why the scene is not drawn at all: it asks for more triangles than a frame's budget
     /// (the CLI's `check_frame_budget`), checked when the scene or the size changes.
     over_budget: Option<String>,
@@ -155,6 +158,19 @@ impl Viewport {
             adapter: render_state.adapter.get_info(),
         };
         let own_device = || GpuContext::new().unwrap_or_else(|_| context.clone());
+        let device_error = Arc::new(std::sync::Mutex::new(None));
+        let reported = Arc::clone(&device_error);
+        // wgpu's default handler panics on the main thread: a window dragged wider than the
+        // device's largest texture would end the app at egui-wgpu's surface configuration.
+        render_state.device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            let first_line = e
+                .to_string()
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("")
+                .to_owned();
+            *reported.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(format!("{first_line} ({e:?})"));
+        }));
         super::picture::PictureResources::install(render_state);
         Self {
             offscreen: Offscreen::with_samples(context.clone(), 4),
@@ -181,6 +197,7 @@ impl Viewport {
             inspected: None,
             log: log.map(|file| (file, Instant::now())),
             error: None,
+            device_error,
             over_budget: None,
             rect: None,
             view: None,
@@ -241,6 +258,20 @@ impl Viewport {
         self.view.as_ref()
     }
 
+    /// The size in pixels the viewport's full frame is drawn at: the view's, fitted within the
+    /// drawing devices' largest texture.
+    #[must_use]
+    pub fn drawn_size(&self) -> Option<[u32; 2]> {
+        let size = self.last_seen.as_ref()?.1;
+        Some(fit_side(size, self.draft.max_side().min(self.full.max_side())))
+    }
+
+    /// Whether the scene is over the frame budget (and so not drawn).
+    #[must_use]
+    pub fn over_budget(&self) -> bool {
+        self.over_budget.is_some()
+    }
+
     /// The view's area on screen, once laid out.
     #[must_use]
     pub fn rect(&self) -> Option<egui::Rect> {
@@ -262,6 +293,8 @@ impl Viewport {
     /// the viewport's full frame has it.
     pub fn capture(&mut self, scene: &Scene) -> anyhow::Result<image::RgbaImage> {
         let [w, h] = self.last_seen.as_ref().map_or([800, 600], |d| d.1);
+        let [w, h] = fit_side([w, h], self.context.max_side());
+        crate::render::check_frame_budget(scene, w, h).map_err(anyhow::Error::msg)?;
         let offscreen = if self.msaa {
             &mut self.offscreen
         } else {
@@ -456,6 +489,14 @@ impl Viewport {
     /// still: "full frame, MSAA · 93.0 ms · ...". The rate is shown only while pictures keep
     /// coming (every picture repaints the label), so it is never stale.
     fn label(&self) -> String {
+        if let Some(e) = self
+            .device_error
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .as_ref()
+        {
+            return format!("the GPU refused the window: {e}");
+        }
         if let Some(e) = &self.over_budget {
             return format!("not drawn: {e}");
         }
@@ -505,9 +546,17 @@ impl Viewport {
             .is_some_and(|(s, sz)| Arc::ptr_eq(s, scene) && *sz == size);
         let fitted = fit_side(size, self.draft.max_side().min(self.full.max_side()));
         if !same {
+            *self
+                .device_error
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) = None;
             self.changed_at = now;
             self.last_seen = Some((Arc::clone(scene), size));
             self.over_budget = crate::render::check_frame_budget(scene, fitted[0], fitted[1]).err();
+            if self.over_budget.is_some() {
+                // The last scene's picture would show under the new scene's marks.
+                (self.picture, self.shown) = (None, None);
+            }
         }
         for drawn in [self.draft.take(), self.full.take()].into_iter().flatten() {
             self.receive(drawn, now);
