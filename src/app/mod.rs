@@ -6,6 +6,7 @@ mod diagram;
 mod dialog;
 mod drawer;
 mod editing;
+mod event_loop;
 mod hedgehog;
 mod inspector;
 mod inspector_window;
@@ -671,7 +672,7 @@ pub fn run(options: Options) -> anyhow::Result<()> {
         ..eframe::NativeOptions::default()
     };
     let failed = std::sync::Arc::clone(&options.screenshot_failed);
-    eframe::run_native(
+    event_loop::run(
         APP_ID,
         native,
         Box::new(move |cc| Ok(Box::new(ExplorerApp::new(cc, options)))),
