@@ -82,6 +82,8 @@ fn remove_temporaries_on_stop() {}
 
 fn main() -> ExitCode {
     shading_explorer::render::gpu::keep_freed_memory();
+    // SAFETY: first in main, before the signal thread or any other starts.
+    unsafe { shading_explorer::render::gpu::quiet_wayland_probe() };
     remove_temporaries_on_stop();
     let args = Cli::parse();
     let result = match &args.command {

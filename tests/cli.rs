@@ -1150,3 +1150,22 @@ fn grid_limits_are_checked_before_any_cell_is_built() {
     assert!(!png.exists(), "nothing written");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn a_successful_command_prints_no_error_line_without_xdg_runtime_dir() {
+    let dir = scratch("no-xdg");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sphere.toml");
+    let out = binary()
+        .args(["render", "--size", "64x48", "-o"])
+        .arg(dir.join("out.png"))
+        .arg(&scene)
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .expect("binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("error:"), "a successful render printed: {stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

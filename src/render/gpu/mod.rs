@@ -81,6 +81,29 @@ pub fn keep_freed_memory() {
 #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
 pub fn keep_freed_memory() {}
 
+/// Keeps a successful command's stderr free of libwayland's "error: XDG_RUNTIME_DIR is invalid
+/// or not set in the environment." (printed twice per command where the variable is missing).
+/// wgpu enables the Vulkan Wayland surface extension even without a window, and then Mesa's
+/// device-select layer asks libwayland for a display to rank the GPUs by, which can only fail
+/// there: with no XDG_RUNTIME_DIR (and no absolute WAYLAND_DISPLAY or a WAYLAND_SOCKET) no
+/// socket can be found. In that case the layer is turned off (`NODEVICE_SELECT=1`, its own
+/// switch) unless the user set it up (`MESA_VK_DEVICE_SELECT`, `DRI_PRIME`, `NODEVICE_SELECT`).
+///
+/// # Safety
+/// Changes the environment: call it before any other thread starts (first in `main`).
+pub unsafe fn quiet_wayland_probe() {
+    let set = |name: &str| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    let absolute = |name: &str| std::env::var_os(name).is_some_and(|v| v.to_string_lossy().starts_with('/'));
+    let wayland_reachable = absolute("XDG_RUNTIME_DIR") || absolute("WAYLAND_DISPLAY") || set("WAYLAND_SOCKET");
+    let layer_chosen = ["MESA_VK_DEVICE_SELECT", "DRI_PRIME", "NODEVICE_SELECT"]
+        .iter()
+        .any(|name| std::env::var_os(name).is_some());
+    if !wayland_reachable && !layer_chosen {
+        // SAFETY: the caller runs this before any other thread exists.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
+}
+
 /// For test suites: what `made` holds, or `None` after saying why the test skips; panics
 /// instead when [`gpu_required`].
 pub fn or_skip<T>(made: Result<T, GpuError>) -> Option<T> {
