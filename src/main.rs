@@ -80,12 +80,23 @@ fn remove_temporaries_on_stop() {
 #[cfg(not(unix))]
 fn remove_temporaries_on_stop() {}
 
+/// Ends the process on a command line clap refused (or `--help`, `--version`), as clap would,
+/// but with a long bad value quoted short: clap echoes the value whole.
+fn exit_on(error: &clap::Error) -> ! {
+    if !error.use_stderr() {
+        error.exit();
+    }
+    let text = shading_explorer::scene::shorten_quoted(&error.render().to_string(), &['\'']);
+    eprint!("{text}");
+    std::process::exit(error.exit_code())
+}
+
 fn main() -> ExitCode {
     shading_explorer::render::gpu::keep_freed_memory();
     // SAFETY: first in main, before the signal thread or any other starts.
     unsafe { shading_explorer::render::gpu::quiet_wayland_probe() };
     remove_temporaries_on_stop();
-    let args = Cli::parse();
+    let args = Cli::try_parse().unwrap_or_else(|e| exit_on(&e));
     let result = match &args.command {
         Some(Command::Eval(a)) => cli::eval(a),
         Some(Command::Render(a)) => cli::render(a),

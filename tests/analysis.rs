@@ -54,6 +54,49 @@ fn vary_errors_name_the_key() {
 }
 
 #[test]
+fn a_wrong_key_path_is_told_what_its_steps_are() {
+    let scene = shipped("teapot.toml");
+    let objects = scene.objects.len();
+    let e = with_value(&scene, "objects[0][0].material.shininess", "5").expect_err("an object is no list");
+    assert!(
+        e.contains("objects[0] is a table of fields, not a list, so [0] cannot follow it"),
+        "{e}"
+    );
+    let e = with_value(&scene, "objects.material.shininess", "5").expect_err("objects is a list");
+    assert!(
+        e.contains("objects is a list: name one entry, e.g. objects[0].material"),
+        "{e}"
+    );
+    let e = with_value(&scene, "camera.fov_y_deg.x", "5").expect_err("a number has no fields");
+    assert!(
+        e.contains("camera.fov_y_deg is a number, so .x cannot follow it"),
+        "{e}"
+    );
+    let e = with_value(&scene, "objects[9].scale", "[1,1,1]").expect_err("no such object");
+    assert!(
+        e.contains(&format!("objects[9] does not exist (objects has {objects})")),
+        "{e}"
+    );
+    let long = "k".repeat(300_000);
+    let e = with_value(&scene, &long, "1").expect_err("unknown key");
+    let run = e.split(|c| c != 'k').map(str::len).max().unwrap_or(0);
+    assert!(run <= 100 && e.len() < 2000, "{e}");
+}
+
+#[test]
+fn the_same_key_varied_twice_is_refused() {
+    let scene = shipped("sphere.toml");
+    for keys in [
+        ["model=phong", "model=blinn"],
+        ["objects[0].scale=[1,1,1]", "objects[00].scale=[2,2,2]"],
+    ] {
+        let varies: Vec<Vary> = keys.iter().map(|k| k.parse().expect("a valid --vary")).collect();
+        let e = cells(&scene, &varies).expect_err("one key twice");
+        assert!(e.contains("is given twice"), "{e}");
+    }
+}
+
+#[test]
 fn grid_cells_run_columns_then_rows_with_captions() {
     let scene = shipped("sphere.toml");
     let varies: Vec<Vary> = ["objects[0].material.shininess=8,64", "model=phong,blinn"]

@@ -1169,3 +1169,68 @@ fn a_successful_command_prints_no_error_line_without_xdg_runtime_dir() {
     assert!(!stderr.contains("error:"), "a successful render printed: {stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_chart_of_a_scene_with_nothing_to_measure_is_refused() {
+    let dir = scratch("chart-empty");
+    let scene = write(&dir, "empty.toml", "objects = []\n");
+    let png = dir.join("c.png");
+    let out = binary()
+        .args(["chart", "--backend", "cpu", "--size", "32x24", "-o"])
+        .arg(&png)
+        .arg(&scene)
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("the scene has none"), "{stderr}");
+    assert!(!png.exists(), "no chart of zeros");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_long_bad_argument_is_quoted_to_about_a_hundred_characters() {
+    // One argument may hold at most 128 kB (MAX_ARG_STRLEN).
+    let long = "9".repeat(100_000);
+    let dir = scratch("long-arg");
+    let cases: [Vec<String>; 3] = [
+        vec![
+            "render".into(),
+            "--size".into(),
+            format!("{long}x1"),
+            "-o".into(),
+            "x.png".into(),
+        ],
+        vec![
+            "compare".into(),
+            "--vary".into(),
+            format!("objects[0].material.preset={long}"),
+            "-o".into(),
+            "x.png".into(),
+        ],
+        vec![
+            "compare".into(),
+            "--vary".into(),
+            format!("{long}=1"),
+            "-o".into(),
+            "x.png".into(),
+        ],
+    ];
+    for args in cases {
+        let out = binary().current_dir(&dir).args(&args).output().expect("runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            out.status.code(),
+            Some(if args[0] == "render" { 2 } else { 1 }),
+            "{}",
+            &stderr[..stderr.len().min(300)]
+        );
+        let run = stderr.split(|c| c != '9').map(str::len).max().unwrap_or(0);
+        assert!(
+            run <= 100 && stderr.len() < 2000,
+            "{}",
+            &stderr[..stderr.len().min(600)]
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

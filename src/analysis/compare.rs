@@ -20,7 +20,7 @@ impl std::str::FromStr for Vary {
     fn from_str(text: &str) -> Result<Self, String> {
         let (key, list) = text
             .split_once('=')
-            .ok_or_else(|| format!("expected KEY=V1,V2,..., got \"{text}\""))?;
+            .ok_or_else(|| format!("expected KEY=V1,V2,..., got \"{}\"", scene::shortened(text)))?;
         let mut values = Vec::new();
         let (mut depth, mut current, mut quote) = (0i32, String::new(), None::<char>);
         for c in list.chars() {
@@ -40,7 +40,10 @@ impl std::str::FromStr for Vary {
         }
         values.push(current.trim().to_owned());
         if key.trim().is_empty() || values.iter().any(String::is_empty) {
-            return Err(format!("expected KEY=V1,V2,... with no empty parts, got \"{text}\""));
+            return Err(format!(
+                "expected KEY=V1,V2,... with no empty parts, got \"{}\"",
+                scene::shortened(text)
+            ));
         }
         Ok(Self {
             key: key.trim().to_owned(),
@@ -59,51 +62,96 @@ fn toml_value(text: &str) -> toml::Value {
 
 /// `scene` with the field at `key` set to `value`, validated like a scene file.
 pub fn with_value(scene: &Scene, key: &str, value: &str) -> Result<Scene, String> {
-    use scene::PathStep;
     let mut root = toml::Value::try_from(scene).map_err(|e| e.to_string())?;
-    let steps = scene::field_path(key).map_err(|e| format!("{key}: {e}"))?;
+    let shown = scene::shortened(key);
+    let steps = scene::field_path(key).map_err(|e| format!("{shown}: {e}"))?;
     let Some((last, walk)) = steps.split_last() else {
-        return Err(format!("{key}: no field named"));
+        return Err(format!("{shown}: no field named"));
     };
     let mut node = &mut root;
-    let mut name = "";
+    let mut walked = String::new();
     for step in walk {
-        node = match *step {
-            PathStep::Key(key_part) => {
-                name = key_part;
-                let table = node
-                    .as_table_mut()
-                    .ok_or_else(|| format!("{key}: \"{key_part}\" is not inside a table"))?;
-                table
-                    .entry(key_part.to_owned())
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-            }
-            PathStep::Index(i) => {
-                let len = node.as_array().map_or(0, Vec::len);
-                node.as_array_mut()
-                    .and_then(|a| a.get_mut(i))
-                    .ok_or_else(|| format!("{key}: {name}[{i}] does not exist (the scene has {len})"))?
-            }
-        };
+        node = step_into(node, *step, &walked).map_err(|e| format!("{shown}: {e}"))?;
+        walked = joined(&walked, *step);
     }
-    let PathStep::Key(field) = *last else {
-        return Err(not_a_value(key, Some(node)));
+    let scene::PathStep::Key(field) = *last else {
+        return Err(not_a_value(&shown, Some(node)));
     };
-    let table = node
-        .as_table_mut()
-        .ok_or_else(|| format!("{key}: \"{field}\" is not inside a table"))?;
+    if !node.is_table() {
+        return Err(format!("{shown}: {}", not_a_table(&walked, node, field)));
+    }
+    let table = node.as_table_mut().expect("checked to be a table");
     if let Some(existing @ (toml::Value::Table(_) | toml::Value::Array(_))) = table.get(field)
         && !existing.as_array().is_some_and(|a| a.iter().all(|v| !v.is_table()))
     {
-        return Err(not_a_value(key, Some(existing)));
+        return Err(not_a_value(&shown, Some(existing)));
     }
     table.insert(field.to_owned(), toml_value(value));
     let text = toml::to_string(&root).map_err(|e| e.to_string())?;
     // The TOML is ours, not the user's: name the field and the value, not a line in it.
     scene::parse(&text, "--vary").map_err(|e| {
-        let field = e.path.unwrap_or_else(|| key.to_owned());
-        format!("--vary {key}={value}: {field}: {}", e.message)
+        let field = e.path.unwrap_or_else(|| shown.clone());
+        format!("--vary {shown}={}: {field}: {}", scene::shortened(value), e.message)
     })
+}
+
+/// `walked` (a path such as `objects[0]`) followed by `step`.
+fn joined(walked: &str, step: scene::PathStep<'_>) -> String {
+    match step {
+        scene::PathStep::Key(key) if walked.is_empty() => key.to_owned(),
+        scene::PathStep::Key(key) => format!("{walked}.{key}"),
+        scene::PathStep::Index(i) => format!("{walked}[{i}]"),
+    }
+}
+
+/// The node `step` names inside `node` (the value at `walked`), a missing table key added;
+/// `Err` says what `walked` is and what may follow it.
+fn step_into<'v>(
+    node: &'v mut toml::Value,
+    step: scene::PathStep<'_>,
+    walked: &str,
+) -> Result<&'v mut toml::Value, String> {
+    match step {
+        scene::PathStep::Key(key) => {
+            let message = not_a_table(walked, node, key);
+            let table = node.as_table_mut().ok_or(message)?;
+            Ok(table
+                .entry(key.to_owned())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new())))
+        }
+        scene::PathStep::Index(i) => {
+            if !node.is_array() {
+                return Err(format!(
+                    "{walked} is {}, not a list, so [{i}] cannot follow it",
+                    kind(node)
+                ));
+            }
+            let array = node.as_array_mut().expect("checked to be a list");
+            let len = array.len();
+            array
+                .get_mut(i)
+                .ok_or_else(|| format!("{walked}[{i}] does not exist ({walked} has {len})"))
+        }
+    }
+}
+
+/// Why `.key` cannot follow the value at `walked`: it is a list (index it) or a single value.
+fn not_a_table(walked: &str, node: &toml::Value, key: &str) -> String {
+    match node {
+        toml::Value::Array(_) => format!("{walked} is a list: name one entry, e.g. {walked}[0].{key}"),
+        _ => format!("{walked} is {}, so .{key} cannot follow it", kind(node)),
+    }
+}
+
+/// What a value of the scene is, for messages: "a table of fields", "a list", "a number"...
+fn kind(node: &toml::Value) -> &'static str {
+    match node {
+        toml::Value::Table(_) => "a table of fields",
+        toml::Value::Array(_) => "a list",
+        toml::Value::String(_) => "a word",
+        toml::Value::Boolean(_) => "a switch (true or false)",
+        _ => "a number",
+    }
 }
 
 /// Why `key` cannot be varied: it names a table or a list of tables, not one value.
@@ -179,6 +227,7 @@ fn title(scene: &Scene, name: &str, varies: &[Vary]) -> String {
 /// Every scene of the grid, row by row, with its caption: the first `Vary` runs along columns,
 /// the second (if any) along rows.
 pub fn cells(scene: &Scene, varies: &[Vary]) -> Result<(usize, Vec<(Scene, String)>), String> {
+    distinct_keys(varies)?;
     let (columns, rows) = match varies {
         [a] => (a, None),
         [a, b] => (a, Some(b)),
@@ -209,9 +258,27 @@ pub const MAX_GRID_PIXELS: u64 = 64 << 20;
 /// Most cells a comparison grid may hold (each is a scene of its own before it is drawn).
 pub const MAX_GRID_CELLS: u64 = 4096;
 
+/// Refuses one field varied twice, however written (`objects[0].x` and `objects[00].x`): the
+/// second value would replace the first in every picture while the caption named both.
+fn distinct_keys(varies: &[Vary]) -> Result<(), String> {
+    let [a, b] = varies else {
+        return Ok(());
+    };
+    let same =
+        a.key == b.key || matches!((scene::field_path(&a.key), scene::field_path(&b.key)), (Ok(x), Ok(y)) if x == y);
+    if same {
+        return Err(format!(
+            "--vary {} is given twice; give it once with all its values, and vary another key along the rows",
+            scene::shortened(&b.key)
+        ));
+    }
+    Ok(())
+}
+
 /// How many columns and cells the grid of `varies` has, counted from the values alone: the
 /// first `Vary` runs along columns, the second (if any) along rows.
 fn grid_shape(varies: &[Vary]) -> Result<(usize, u64), String> {
+    distinct_keys(varies)?;
     match varies {
         [a] => Ok((a.values.len(), a.values.len() as u64)),
         [a, b] => Ok((a.values.len(), a.values.len() as u64 * b.values.len() as u64)),

@@ -54,7 +54,10 @@ pub struct ChartArgs {
 fn parse_light_angle(text: &str) -> Result<f32, String> {
     match text.trim().parse::<f32>() {
         Ok(v) if (0.0..=89.0).contains(&v) => Ok(v),
-        _ => Err(format!("\"{text}\" must be an angle in degrees in [0, 89]")),
+        _ => Err(format!(
+            "\"{}\" must be an angle in degrees in [0, 89]",
+            crate::scene::shortened(text)
+        )),
     }
 }
 
@@ -77,6 +80,12 @@ pub fn chart(args: &ChartArgs) -> anyhow::Result<String> {
     let (image, csv) = match args.kind {
         ChartKind::Methods => {
             let scene = scene_or_default(args.scene.as_deref())?;
+            if scene.objects.is_empty() {
+                anyhow::bail!(
+                    "the methods chart measures the error of the scene's objects, and the scene has none; \
+                     add an [[objects]] entry"
+                );
+            }
             let mut gpu = args.renderer.open()?;
             let backend = gpu
                 .as_ref()

@@ -119,12 +119,18 @@ pub fn eval(args: &EvalArgs) -> anyhow::Result<String> {
 
 /// Parses `X,Y` into a pixel position (for clap).
 fn parse_pixel(text: &str) -> Result<(f32, f32), String> {
-    let (x, y) = text
-        .split_once(',')
-        .ok_or_else(|| format!("expected a pixel X,Y such as 400,300, got \"{text}\""))?;
+    let (x, y) = text.split_once(',').ok_or_else(|| {
+        format!(
+            "expected a pixel X,Y such as 400,300, got \"{}\"",
+            crate::scene::shortened(text)
+        )
+    })?;
     let number = |s: &str| match s.trim().parse::<f32>() {
         Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err(format!("\"{s}\" is not a pixel coordinate (a number ≥ 0)")),
+        _ => Err(format!(
+            "\"{}\" is not a pixel coordinate (a number ≥ 0)",
+            crate::scene::shortened(s)
+        )),
     };
     Ok((number(x)?, number(y)?))
 }

@@ -61,11 +61,14 @@ impl BackendChoice {
 pub fn parse_vec3(text: &str) -> Result<Vec3, String> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     let [x, y, z] = parts.as_slice() else {
-        return Err(format!("expected three numbers X,Y,Z, got \"{text}\""));
+        return Err(format!(
+            "expected three numbers X,Y,Z, got \"{}\"",
+            crate::scene::shortened(text)
+        ));
     };
     let number = |s: &str| match s.parse::<f32>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("\"{s}\" is not a finite number")),
+        _ => Err(format!("\"{}\" is not a finite number", crate::scene::shortened(s))),
     };
     Ok(Vec3::new(number(x)?, number(y)?, number(z)?))
 }
@@ -75,12 +78,18 @@ pub const MAX_IMAGE_SIDE: u32 = 8192;
 
 /// Parses `WxH` into an image size, each side in [1, 8192] (for clap).
 pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let (w, h) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("expected WxH such as 800x600, got \"{text}\""))?;
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| {
+        format!(
+            "expected WxH such as 800x600, got \"{}\"",
+            crate::scene::shortened(text)
+        )
+    })?;
     let side = |s: &str| match s.trim().parse::<u32>() {
         Ok(v) if (1..=MAX_IMAGE_SIDE).contains(&v) => Ok(v),
-        _ => Err(format!("\"{s}\" must be a whole number in [1, {MAX_IMAGE_SIDE}]")),
+        _ => Err(format!(
+            "\"{}\" must be a whole number in [1, {MAX_IMAGE_SIDE}]",
+            crate::scene::shortened(s)
+        )),
     };
     Ok((side(w)?, side(h)?))
 }

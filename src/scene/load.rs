@@ -79,7 +79,7 @@ pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
     let error = |span: Option<Range<usize>>, path: Option<String>, message: String| SceneError {
         file: file.to_owned(),
         location: span.map(|s| line_column(text, s.start)),
-        path,
+        path: path.map(|p| shortened(&p)),
         message,
     };
     let tree = DeTable::parse(text).map_err(|e| {
@@ -91,7 +91,7 @@ pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
         {
             message = format!("duplicate key `{}`: each key may appear once in a table", key.trim());
         }
-        error(e.span(), None, shorten(&message))
+        error(e.span(), None, shorten_quoted(&message, SERDE_QUOTES))
     })?;
     check_table_kinds(tree.get_ref()).map_err(|(span, path, message)| error(Some(span), Some(path), message))?;
     let scene: Scene = toml::from_str(text).map_err(|e| {
@@ -99,11 +99,12 @@ pub fn parse(text: &str, file: &str) -> Result<Scene, SceneError> {
             .span()
             .and_then(|s| path_at(tree.get_ref(), s.start))
             .filter(|p| !p.is_empty());
-        error(e.span(), path, shorten(e.message().trim()))
+        error(e.span(), path, shorten_quoted(e.message().trim(), SERDE_QUOTES))
     })?;
-    scene
-        .validate()
-        .map_err(|FieldError { path, message }| error(span_of(tree.get_ref(), &path), Some(path), message))?;
+    scene.validate().map_err(|e| {
+        let message = as_written(text, tree.get_ref(), &e);
+        error(span_of(tree.get_ref(), &e.path), Some(e.path), message)
+    })?;
     Ok(scene)
 }
 
@@ -113,24 +114,50 @@ pub fn save(scene: &Scene, path: &Path) -> std::io::Result<()> {
     crate::io::write_atomically(path, scene.to_toml().as_bytes())
 }
 
-/// Longest stretch of the file a message quotes; past it the quote is cut.
-const MAX_QUOTE: usize = 40;
+/// Most characters of a bad value a message quotes; a longer one is cut in the middle.
+const MAX_QUOTE: usize = 100;
+/// The marks toml's and serde's messages quote the file's text between.
+const SERDE_QUOTES: &[char] = &['`', '"'];
+/// Characters kept from the end of a value cut by [`shortened`].
+const QUOTE_TAIL: usize = 20;
 
-/// `message` with every `quoted` part longer than [`MAX_QUOTE`] characters cut short, so a
-/// megabyte of bad value is not echoed back whole.
-fn shorten(message: &str) -> String {
+/// `text` as a message quotes it: whole up to [`MAX_QUOTE`] characters, otherwise its start
+/// and end around a "…", so a megabyte of bad value is not echoed back whole.
+#[must_use]
+pub fn shortened(text: &str) -> String {
+    let count = text.chars().count();
+    if count <= MAX_QUOTE {
+        return text.to_owned();
+    }
+    let head: String = text.chars().take(MAX_QUOTE - QUOTE_TAIL - 1).collect();
+    let tail: String = text.chars().skip(count - QUOTE_TAIL).collect();
+    format!("{head}…{tail}")
+}
+
+/// `message` with every part between two of the same `marks` [`shortened`]: toml's and
+/// serde's messages (`…`, "…") and clap's ('…') quote the text they were given whole.
+#[must_use]
+pub fn shorten_quoted(message: &str, marks: &[char]) -> String {
     let mut out = String::new();
-    for (k, part) in message.split('`').enumerate() {
-        if k > 0 {
-            out.push('`');
+    let mut quoted: Option<(char, String)> = None;
+    for c in message.chars() {
+        match &mut quoted {
+            Some((open, part)) if c == *open => {
+                out.push_str(&shortened(part));
+                out.push(c);
+                quoted = None;
+            }
+            Some((_, part)) => part.push(c),
+            None => {
+                out.push(c);
+                if marks.contains(&c) {
+                    quoted = Some((c, String::new()));
+                }
+            }
         }
-        let count = part.chars().count();
-        if k % 2 == 1 && count > MAX_QUOTE {
-            out.extend(part.chars().take(MAX_QUOTE));
-            out.push_str(&format!("… ({} more characters)", count - MAX_QUOTE));
-        } else {
-            out.push_str(part);
-        }
+    }
+    if let Some((_, part)) = quoted {
+        out.push_str(&shortened(&part));
     }
     out
 }
@@ -170,6 +197,7 @@ fn line_column(text: &str, at: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// The item of a table or array that `step` names.
 fn child<'t, 'i>(value: &'t DeValue<'i>, step: &PathStep<'_>) -> Option<&'t Spanned<DeValue<'i>>> {
     match (value, step) {
         (DeValue::Table(table), PathStep::Key(key)) => {
@@ -178,6 +206,41 @@ fn child<'t, 'i>(value: &'t DeValue<'i>, step: &PathStep<'_>) -> Option<&'t Span
         (DeValue::Array(array), PathStep::Index(i)) => array.get(*i),
         _ => None,
     }
+}
+
+/// The message of `error` with its number as the file writes it: `1e308` read as an f32 is
+/// infinite and `5e-324` is 0, so the value as parsed would misquote the file.
+fn as_written(text: &str, root: &DeTable<'_>, error: &FieldError) -> String {
+    let Some((shown, component)) = &error.number else {
+        return error.message.clone();
+    };
+    let written = node_at(root, &error.path)
+        .and_then(|node| match component {
+            Some(k) => child(node.get_ref(), &PathStep::Index(*k)),
+            None => Some(node),
+        })
+        .filter(|node| matches!(node.get_ref(), DeValue::Integer(_) | DeValue::Float(_)))
+        .and_then(|node| text.get(node.span()));
+    match written {
+        Some(written) => error.message.replacen(shown.as_str(), &shortened(written.trim()), 1),
+        None => error.message.clone(),
+    }
+}
+
+/// The node at exactly `path` in the file, if every step of it is there.
+fn node_at<'t, 'i>(root: &'t DeTable<'i>, path: &str) -> Option<&'t Spanned<DeValue<'i>>> {
+    let steps = field_path(path).ok()?;
+    let (PathStep::Key(first), rest) = steps.split_first()? else {
+        return None;
+    };
+    let mut node = root
+        .iter()
+        .find(|(k, _)| k.get_ref().as_ref() == *first)
+        .map(|(_, v)| v)?;
+    for step in rest {
+        node = child(node.get_ref(), step)?;
+    }
+    Some(node)
 }
 
 /// Span of the deepest part of `path` present in the file (a default-filled field has none).
@@ -240,7 +303,7 @@ pub fn field_path(path: &str) -> Result<Vec<PathStep<'_>>, String> {
     for part in path.split('.') {
         let (key, indices) = part.split_once('[').unwrap_or((part, ""));
         if key.is_empty() {
-            return Err(format!("empty name in \"{part}\""));
+            return Err(format!("empty name in \"{}\"", shortened(part)));
         }
         out.push(PathStep::Key(key));
         if indices.is_empty() {
@@ -250,7 +313,7 @@ pub fn field_path(path: &str) -> Result<Vec<PathStep<'_>>, String> {
             let i = index
                 .strip_suffix(']')
                 .and_then(|i| i.parse().ok())
-                .ok_or_else(|| format!("bad index in \"{part}\""))?;
+                .ok_or_else(|| format!("bad index in \"{}\"", shortened(part)))?;
             out.push(PathStep::Index(i));
         }
     }

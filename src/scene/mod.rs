@@ -9,7 +9,7 @@ mod presets;
 mod validate;
 
 pub use gallery::{GALLERY, explanation, gallery_scene};
-pub use load::{MAX_SCENE_BYTES, PathStep, SceneError, field_path, load, parse, save};
+pub use load::{MAX_SCENE_BYTES, PathStep, SceneError, field_path, load, parse, save, shorten_quoted, shortened};
 pub use presets::{DEFAULT_PRESET, preset_material, preset_names, red_book_names};
 pub use validate::{
     FieldError, MAX_ATTENUATION_COEFFICIENT, MAX_COORDINATE, MAX_EXPONENT, MAX_EXPOSURE, MAX_HALFWAY_RATIO,

@@ -348,10 +348,39 @@ fn messages_name_the_key_the_table_kind_and_cut_long_quotes() {
     let error = parse_err("[[objects]]\ntessellation = 9223372036854775808\n").to_string();
     assert!(error.ends_with("a whole number in [2, 128]"), "{error}");
     let error = parse_err(&format!("model = \"{}\"\n", "x".repeat(100_000))).to_string();
-    assert!(
-        error.len() < 200 && error.contains("(99960 more characters)"),
-        "{error}"
-    );
+    assert!(error.chars().count() < 250 && error.contains("xxx…xxx"), "{error}");
+}
+
+#[test]
+fn a_long_bad_value_is_quoted_to_about_a_hundred_characters() {
+    let long = "y".repeat(300_000);
+    let cases = [
+        format!("[[objects]]\n[objects.material]\npreset = \"{long}\"\n"),
+        format!("exposure = \"{long}\"\n"),
+        format!("[[objects]]\nshape = \"{long}\"\n"),
+        format!("{long} = 1\n"),
+    ];
+    for text in cases {
+        let error = parse_err(&text).to_string();
+        let run = error.split(|c| c != 'y').map(str::len).max().unwrap_or(0);
+        assert!(
+            run <= 100 && error.contains("y…y"),
+            "{}",
+            &error[..error.len().min(500)]
+        );
+    }
+}
+
+#[test]
+fn an_extreme_number_is_quoted_as_written() {
+    let error = parse_err("exposure = 1e308\n").to_string();
+    assert!(error.contains("1e308 is outside the allowed range"), "{error}");
+    let error = parse_err("[[objects]]\nscale = [1.0, 5e-324, 1.0]\n").to_string();
+    assert!(error.contains("5e-324, component 1, is outside"), "{error}");
+    let error = parse_err("[camera]\nfov_y_deg = -1e40\n").to_string();
+    assert!(error.contains("-1e40 must be inside (0, 180)"), "{error}");
+    let error = parse_err("exposure = 100\n").to_string();
+    assert!(error.contains("100 is outside"), "{error}");
 }
 
 #[test]

@@ -33,14 +33,29 @@ pub struct FieldError {
     pub path: String,
     /// What is wrong and what is allowed.
     pub message: String,
+    /// The bad number as `message` writes it and, in a vector, its component: a loader puts
+    /// the file's own text in its place.
+    pub number: Option<(String, Option<usize>)>,
 }
 
 type Check = Result<(), FieldError>;
 
+/// The error at `path`.
 fn fail(path: &str, message: String) -> Check {
     Err(FieldError {
         path: path.to_owned(),
         message,
+        number: None,
+    })
+}
+
+/// The error at `path` about the number `x` (component `component` of a vector), which
+/// `message` writes before any other number.
+fn fail_number(path: &str, x: f32, component: Option<usize>, message: String) -> Check {
+    Err(FieldError {
+        path: path.to_owned(),
+        message,
+        number: Some((x.to_string(), component)),
     })
 }
 
@@ -58,16 +73,18 @@ fn number_in(path: &str, x: f32, lo: f32, hi: f32) -> Check {
     if x.is_finite() && (lo..=hi).contains(&x) {
         Ok(())
     } else {
-        fail(path, format!("{x} is outside the allowed range [{lo}, {hi}]"))
+        fail_number(path, x, None, format!("{x} is outside the allowed range [{lo}, {hi}]"))
     }
 }
 
 fn vector_in(path: &str, v: Vec3, lo: f32, hi: f32) -> Check {
     for (k, x) in v.to_array().into_iter().enumerate() {
         if !(x.is_finite() && (lo..=hi).contains(&x)) {
-            return fail(
+            return fail_number(
                 path,
-                format!("component {k} is {x}, outside the allowed range [{lo}, {hi}]"),
+                x,
+                Some(k),
+                format!("{x}, component {k}, is outside the allowed range [{lo}, {hi}]"),
             );
         }
     }
@@ -127,8 +144,10 @@ impl Camera {
             );
         }
         match self.projection {
-            Projection::Perspective if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) => fail(
+            Projection::Perspective if !(self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) => fail_number(
                 "camera.fov_y_deg",
+                self.fov_y_deg,
+                None,
                 format!("{} must be inside (0, 180)", self.fov_y_deg),
             ),
             Projection::Orthographic => number_in("camera.ortho_height", self.ortho_height, 1e-3, MAX_COORDINATE),
@@ -203,7 +222,11 @@ impl MaterialSpec {
             let names: Vec<&str> = preset_names().collect();
             return fail(
                 &format!("{path}.preset"),
-                format!("unknown preset \"{name}\"; known: {}", names.join(", ")),
+                format!(
+                    "unknown preset \"{}\"; known: {}",
+                    super::shortened(name),
+                    names.join(", ")
+                ),
             );
         }
         let colours = [
