@@ -190,6 +190,7 @@ fn exit_when_destroyed(cc: &eframe::CreationContext<'_>) {
     {
         return;
     }
+    wait_for_the_watcher_on_a_vanished_window(window);
     std::thread::spawn(move || {
         while let Ok(event) = connection.wait_for_event() {
             if matches!(event, Event::DestroyNotify(e) if e.window == window) {
@@ -199,4 +200,26 @@ fn exit_when_destroyed(cc: &eframe::CreationContext<'_>) {
             }
         }
     });
+}
+
+/// A frame that asks the X server about the window just as it is destroyed can reach winit's
+/// unwrap of the BadWindow or BadDrawable reply (winit issue #3686) before the watcher reads
+/// the DestroyNotify the server sent first: such a panic, about this window only, waits for the
+/// watcher's `_exit(0)` instead of printing; any other panic, or one the watcher does not end,
+/// goes to the hook before.
+fn wait_for_the_watcher_on_a_vanished_window(window: u32) {
+    let previous = std::panic::take_hook();
+    let about_window = format!("bad_value: {window},");
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or_default();
+        if message.contains("X11Error") && message.contains(&about_window) {
+            std::thread::sleep(std::time::Duration::from_secs(2));
+        }
+        previous(info);
+    }));
 }
