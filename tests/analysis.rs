@@ -426,7 +426,7 @@ fn specular_lobes_follow_the_lecture_formulas() {
         .copied()
         .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
     assert_eq!(peak, (-30.0, 1.0), "Phong peaks at the mirror direction");
-    // The study's light 20° from the eye gives β ≈ 3.95α (README, chart 2); 10° from n is that.
+    // The study's light 20° from the eye gives β ≈ 3.95α (docs/method.md, chart 2); 10° from n is that.
     let best = best_beta_for_light(alpha, 10.0);
     assert!(
         (3.6 * alpha..4.2 * alpha).contains(&best),

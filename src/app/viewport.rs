@@ -23,7 +23,7 @@ pub const SETTLE: Duration = Duration::from_millis(250);
 /// shares the cores with the window, whose own frame sets the rate: with the host busy, at
 /// 10 ms a dragged slider on `scenes/sphere.toml` updated as often as an empty viewport (29 a
 /// second under Xvfb, drafts at a quarter to 7/8 of the resolution), at 25 ms (sharper
-/// drafts) 26, and on `scenes/teapot.toml` 30 against 25 (README, "The viewport"). On a GPU
+/// drafts) 26, and on `scenes/teapot.toml` 30 against 25 (docs/performance.md, "The viewport"). On a GPU
 /// a full-resolution draft fits either budget.
 const DRAFT_BUDGET_MS: f64 = 10.0;
 /// The smallest fraction of the viewport's resolution a draft is drawn at.
