@@ -414,12 +414,8 @@ pub fn label_objects(image: &mut image::RgbaImage, scene: &Scene) {
             0.5 * (clip.x / clip.w + 1.0) * w as f32,
             0.5 * (1.0 - clip.y / clip.w) * h as f32,
         );
-        let below = view.projected_radius(object.translate, 0.55 * object.scale.y);
-        let name = object
-            .material
-            .preset
-            .as_ref()
-            .map_or_else(|| format!("object {index}"), |p| p.replace('_', " "));
+        let below = view.projected_radius(object.translate, object.label_drop());
+        let name = object.label(index);
         let left = x - 0.5 * font::text_width(&name, px);
         font::draw_text(&mut canvas, &name, (left, y + below), px, [230, 230, 230]);
     }

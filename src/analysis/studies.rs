@@ -290,6 +290,12 @@ fn in_plane(degrees: f32) -> Vec3 {
 /// degree, each computed by the shading core's `reflect`, `halfway` and `specular_power`.
 #[must_use]
 pub fn lobes(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
+    lobes_along(alpha, beta, light_deg, |_, view_deg| in_plane(view_deg))
+}
+
+/// Both lobes for a light `light_deg` from n (n = +y, l in the xy plane) at the view directions
+/// `view(r, angle)` gives for angles from −90° to 90°, one sample per degree.
+fn lobes_along(alpha: f32, beta: f32, light_deg: f32, view: impl Fn(Vec3, f32) -> Vec3) -> Lobes {
     let n = Vec3::Y;
     let l = in_plane(light_deg);
     let r = reflect(l, n);
@@ -298,13 +304,13 @@ pub fn lobes(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
         blinn: Vec::with_capacity(181),
     };
     for step in 0..=180u8 {
-        let view_deg = f32::from(step) - 90.0;
-        let v = in_plane(view_deg);
+        let angle = f32::from(step) - 90.0;
+        let v = view(r, angle);
         let n_dot_h = halfway(l, v).map_or(0.0, |h| n.dot(h));
         out.phong
-            .push((f64::from(view_deg), f64::from(specular_power(v.dot(r), alpha))));
+            .push((f64::from(angle), f64::from(specular_power(v.dot(r), alpha))));
         out.blinn
-            .push((f64::from(view_deg), f64::from(specular_power(n_dot_h, beta))));
+            .push((f64::from(angle), f64::from(specular_power(n_dot_h, beta))));
     }
     out
 }
@@ -315,23 +321,10 @@ pub fn lobes(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
 /// the plane h no longer halves the angle between r and v, so β = 4α no longer matches.
 #[must_use]
 pub fn lobes_across(alpha: f32, beta: f32, light_deg: f32) -> Lobes {
-    let n = Vec3::Y;
-    let l = in_plane(light_deg);
-    let r = reflect(l, n);
-    let mut out = Lobes {
-        phong: Vec::with_capacity(181),
-        blinn: Vec::with_capacity(181),
-    };
-    for step in 0..=180u8 {
-        let t = f32::from(step) - 90.0;
+    lobes_along(alpha, beta, light_deg, |r, t| {
         let (s, c) = t.to_radians().sin_cos();
-        let v = c * r + s * Vec3::Z;
-        let n_dot_h = halfway(l, v).map_or(0.0, |h| n.dot(h));
-        out.phong
-            .push((f64::from(t), f64::from(specular_power(v.dot(r), alpha))));
-        out.blinn.push((f64::from(t), f64::from(specular_power(n_dot_h, beta))));
-    }
-    out
+        c * r + s * Vec3::Z
+    })
 }
 
 /// How far Blinn's lobe at `beta` lies from Phong's at `alpha` on the two slices the lobe

@@ -20,12 +20,22 @@ pub fn short(x: f32) -> String {
     }
 }
 
+/// The specular lobe's cosine and exponent under `model`: v·r and α, or n·h and β.
+fn lobe_terms(model: Model, terms: &LightTerms, material: &Material) -> (Option<f32>, f32) {
+    match model {
+        Model::Phong => (terms.v_dot_r, material.shininess),
+        Model::Blinn => (terms.n_dot_h, material.halfway_exponent),
+    }
+}
+
+/// A dot product with 4 significant digits, or "undefined".
+fn dot_text(x: Option<f32>) -> String {
+    x.map_or_else(|| "undefined".to_owned(), short)
+}
+
 /// Which case of the stability contract (src/shading/mod.rs) decided this light's terms.
 fn contract_case(terms: &LightTerms, material: &Material, model: Model) -> Option<&'static str> {
-    let exponent = match model {
-        Model::Phong => material.shininess,
-        Model::Blinn => material.halfway_exponent,
-    };
+    let (_, exponent) = lobe_terms(model, terms, material);
     if terms.n.is_none() {
         Some("zero-length normal: ambient only")
     } else if terms.l.is_none() {
@@ -62,10 +72,11 @@ fn light_lines(
             short(d.z)
         ),
     };
-    let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
-    let (lobe, cosine) = match model {
-        Model::Phong => ("(v·r)^α", terms.v_dot_r),
-        Model::Blinn => ("(n·h)^β", terms.n_dot_h),
+    let (cosine, _) = lobe_terms(model, terms, material);
+    let lobe = if model == Model::Phong {
+        "(v·r)^α"
+    } else {
+        "(n·h)^β"
     };
     let ambient_factor = match convention {
         Convention::OpenGl => "f(d) k_a I_a",
@@ -75,9 +86,9 @@ fn light_lines(
         format!(
             "light {k}: {kind}; f(d) = {}, l·n = {}, {} = {}",
             short(terms.attenuation),
-            dot(terms.n_dot_l),
+            dot_text(terms.n_dot_l),
             if model == Model::Phong { "v·r" } else { "n·h" },
-            dot(cosine)
+            dot_text(cosine)
         ),
         format!("  I = {ambient_factor} + f(d) (k_d I_d max(l·n, 0) + k_s I_s max{lobe})"),
     ];
@@ -98,22 +109,18 @@ fn light_lines(
 /// 1.505" (the lecture's), or "1·(0.2·0.2 + 0.8·1·0.877 + …) = …" (OpenGL's, f(d) on k_a I_a).
 fn channel_sum(c: usize, light: &Light, terms: &LightTerms, material: &Material, lobe: (Model, Convention)) -> String {
     let (model, convention) = lobe;
-    let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
-    let (cosine, exponent) = match model {
-        Model::Phong => (terms.v_dot_r, material.shininess),
-        Model::Blinn => (terms.n_dot_h, material.halfway_exponent),
-    };
+    let (cosine, exponent) = lobe_terms(model, terms, material);
     let lit = terms.n_dot_l.is_some_and(|c| c > 0.0);
     let (ka, kd, ks) = (material.ambient[c], material.diffuse[c], material.specular[c]);
     let (ia, id, is) = (light.ambient[c], light.diffuse[c], light.specular[c]);
     let (diffuse_part, specular_part) = if lit {
         (
-            format!("{}·{}·{}", short(kd), short(id), dot(terms.n_dot_l)),
+            format!("{}·{}·{}", short(kd), short(id), dot_text(terms.n_dot_l)),
             format!(
                 "{}·{}·{}^{}",
                 short(ks),
                 short(is),
-                dot(cosine.map(|c| c.max(0.0))),
+                dot_text(cosine.map(|c| c.max(0.0))),
                 short(exponent)
             ),
         )
@@ -158,17 +165,12 @@ pub fn equation(
         "I = e + k_a A + Σ [{ambient}k_d I_d max(l·n, 0) + k_s I_s {lobe})]"
     )];
     for (k, (light, terms)) in lights.iter().zip(&breakdown.lights).enumerate() {
-        let dot = |x: Option<f32>| x.map_or_else(|| "undefined".to_owned(), short);
-        let cosine = if model == Model::Phong {
-            terms.v_dot_r
-        } else {
-            terms.n_dot_h
-        };
+        let (cosine, _) = lobe_terms(model, terms, material);
         lines.push(format!(
             "light {k}: f(d) = {}, l·n = {}, {name} = {}",
             short(terms.attenuation),
-            dot(terms.n_dot_l),
-            dot(cosine)
+            dot_text(terms.n_dot_l),
+            dot_text(cosine)
         ));
         let sums: Vec<String> = (0..3)
             .map(|c| channel_sum(c, light, terms, material, (model, convention)))

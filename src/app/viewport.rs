@@ -400,15 +400,11 @@ impl Viewport {
         let palette = super::overlay::Palette::current(ui.ctx());
         let down = -scene.camera.up.normalize_or_zero();
         for (k, object) in scene.objects.iter().enumerate() {
-            let reach = 0.55 * object.scale.y;
+            let reach = object.label_drop();
             let Some(at) = self.screen_position(object.translate + reach * down) else {
                 continue;
             };
-            let name = object
-                .material
-                .preset
-                .as_ref()
-                .map_or_else(|| format!("object {k}"), |p| p.replace('_', " "));
+            let name = object.label(k);
             super::overlay::label(
                 &painter,
                 &palette,

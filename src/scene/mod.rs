@@ -461,6 +461,23 @@ impl ObjectSpec {
         }
     }
 
+    /// How a picture names this object, the `index`-th, under it: its material's preset with
+    /// spaces ("black plastic"), or "object k".
+    #[must_use]
+    pub fn label(&self, index: usize) -> String {
+        self.material
+            .preset
+            .as_ref()
+            .map_or_else(|| format!("object {index}"), |p| p.replace('_', " "))
+    }
+
+    /// How far below its centre the object's label goes, in world units: past a unit shape
+    /// scaled by its height.
+    #[must_use]
+    pub fn label_drop(&self) -> f32 {
+        0.55 * self.scale.y
+    }
+
     /// The matrix that carries this object's normals to world space.
     #[must_use]
     pub fn normal_matrix(&self) -> glam::Mat3 {
