@@ -295,12 +295,12 @@ fn clicking_the_view_inspects_the_surface_point() {
         "the point projects to {at:?}, clicked at {centre:?}"
     );
     // The window is on the far side of the view from the point (the sphere is left of the
-    // centre: the window right of it), clear of the point.
+    // centre: the window right of it), clear of the point and of the diagram around it.
     let window = harness.get_by_label("Inspector").rect();
     let view = viewport.rect().expect("laid out");
     assert!(
-        window.left() > view.center().x - 1.0,
-        "window {window:?}, view {view:?}"
+        window.left() > at.x + 139.0 && window.right() <= view.right(),
+        "window {window:?}, point {at:?}, view {view:?}"
     );
     assert!(!window.contains(at), "the window {window:?} covers the point {at:?}");
     // Collapsed, it stays collapsed through an orbit (it used to open anew, expanded).

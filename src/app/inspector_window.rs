@@ -17,6 +17,9 @@ const WIDTH: f32 = 540.0;
 const BOARD_TEXT: f32 = 18.0;
 /// Side of the plane-of-incidence inset in the window, in points, at most.
 const INSET_SIDE: f32 = 220.0;
+/// How far the window keeps from the inspected point, in points: the diagram's longest arrow
+/// and its label.
+const DIAGRAM_CLEARANCE: f32 = 140.0;
 /// The narrowest the window is made, in points.
 const MIN_WIDTH: f32 = 280.0;
 
@@ -108,16 +111,16 @@ impl InspectorWindow {
             return true;
         };
         let view = viewport.rect().unwrap_or_else(|| ctx.content_rect());
-        // Within its half of the view, frame and margins included.
-        let width = WIDTH.min(0.5 * view.width() - 32.0).max(MIN_WIDTH);
+        let at = viewport.screen_position(probe.position).unwrap_or(view.center());
+        let (corner, width) = far_side(view, at);
         let mut open = true;
         let mut window = egui::Window::new("Inspector")
             .open(&mut open)
             .default_width(width)
             .max_width(width)
             .resizable([true, false]);
-        if new_point && let Some(at) = viewport.screen_position(probe.position) {
-            window = window.current_pos(far_side(view, at, width));
+        if new_point {
+            window = window.current_pos(corner);
         }
         let palette = Palette::current(ctx);
         let (diagram_only, hide_inset, hide_board) =
@@ -210,15 +213,25 @@ impl InspectorWindow {
     }
 }
 
-/// Where a window `width` wide goes for a point at `at` in `view`: the top corner of the half
-/// the point is not in.
-fn far_side(view: egui::Rect, at: egui::Pos2, width: f32) -> egui::Pos2 {
-    let x = if at.x > view.center().x {
+/// Where the window goes for a point at `at` in `view`, and how wide it is: in the top corner
+/// of the side the point is not on, clear of the diagram around the point by
+/// [`DIAGRAM_CLEARANCE`] where the view is wide enough (never narrower than [`MIN_WIDTH`]).
+fn far_side(view: egui::Rect, at: egui::Pos2) -> (egui::Pos2, f32) {
+    // Frame and margins: the window's outer rectangle is this much wider than its content.
+    const FRAME: f32 = 24.0;
+    let on_left = at.x > view.center().x;
+    let room = if on_left {
+        at.x - DIAGRAM_CLEARANCE - view.left() - FRAME
+    } else {
+        view.right() - (at.x + DIAGRAM_CLEARANCE) - FRAME
+    };
+    let width = WIDTH.min(room).max(MIN_WIDTH);
+    let x = if on_left {
         view.left() + 8.0
     } else {
-        view.right() - width - 24.0
+        view.right() - width - FRAME
     };
-    egui::pos2(x.max(view.left()), view.top() + 8.0)
+    (egui::pos2(x.max(view.left()), view.top() + 8.0), width)
 }
 
 /// Evaluates the model at `probe` in `scene`: the breakdown, its text as `eval` prints it and
@@ -289,7 +302,22 @@ mod tests {
     #[test]
     fn the_window_goes_to_the_half_the_point_is_not_in() {
         let view = egui::Rect::from_min_size(egui::pos2(300.0, 40.0), egui::vec2(700.0, 500.0));
-        assert_eq!(far_side(view, egui::pos2(900.0, 100.0), 320.0), egui::pos2(308.0, 48.0));
-        assert_eq!(far_side(view, egui::pos2(400.0, 100.0), 320.0), egui::pos2(656.0, 48.0));
+        // Right of the centre: the window on the left, ending 140 + 24 points short of it.
+        assert_eq!(
+            far_side(view, egui::pos2(900.0, 100.0)),
+            (egui::pos2(308.0, 48.0), 436.0)
+        );
+        assert_eq!(
+            far_side(view, egui::pos2(400.0, 100.0)),
+            (egui::pos2(540.0, 48.0), 436.0)
+        );
+        // Just left of the centre the window keeps clear of the diagram, narrower.
+        let wide = egui::Rect::from_min_size(egui::pos2(300.0, 40.0), egui::vec2(1000.0, 500.0));
+        let (corner, width) = far_side(wide, egui::pos2(760.0, 100.0));
+        assert_eq!(width, 376.0);
+        assert!(corner.x >= 760.0 + DIAGRAM_CLEARANCE, "{corner:?}");
+        // No room either side: the narrowest window, in the far corner.
+        let narrow = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(400.0, 300.0));
+        assert_eq!(far_side(narrow, egui::pos2(190.0, 100.0)).1, MIN_WIDTH);
     }
 }
